@@ -7,13 +7,15 @@ it into :class:`solver.results.Results`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from .bridge import FullModel, Representation
 from .errors import Fault, SolverError
 from .irregularity import Irregularity
+from .motion import Constant, SpeedTable
+from .scenario import TrainRun
 from .track import INTERPOLATIONS, Track
 
 #: Track profile options: "level" — the rail is level under dead load (the
@@ -54,8 +56,8 @@ class Analysis:
     structure : ``solver.assembly.AssembledStructure`` of the bridge.
     train : ``solver.vehicles.Train``.
     track : :class:`solver.track.Track` (members of ``structure``).
-    speed : train speed v (m/s), ≥ 0, in the track's direction (0 — a standing
-        train — needs an explicit duration).
+    speed : train speed v (m/s), ≥ 0 — the initial speed v₀ when ``acceleration`` ≠ 0 (a train
+        that never moves needs an explicit duration).
     dt : time step Δt (s), > 0.
     duration : total time (s); None = until the last wheel has left the
         spline's reach beyond the track end, plus ``tail``.
@@ -77,6 +79,14 @@ class Analysis:
     rho_inf : spectral radius ρ∞ at infinite frequency of the generalised-α scheme, 0 … 1
         (1 = no dissipation; the 2Δt oscillation of λ decays by ρ∞ per step).
     contact : one of ``CONTACTS``; "unilateral" needs the generalised-α scheme.
+    acceleration, v_min, v_max, speed_table : the first train's speed profile beyond a constant
+        speed (m/s², m/s; :class:`solver.scenario.TrainRun`, :mod:`solver.motion`).
+    direction : +1 — the first train runs along the track's s; −1 — against it.
+    entry_time : time (s) at which the first train's front wheel passes the track's entry joint;
+        None = from ``start``.
+    other_trains : further trains of the scenario (:class:`solver.scenario.TrainRun`), each on its
+        track with its own speed profile, direction and start; () = one train.
+    train_name : how results name the first train when there are others ("train 1" when None).
     """
 
     structure: object
@@ -100,6 +110,23 @@ class Analysis:
     scheme: str = "generalized-alpha"
     rho_inf: float = 0.8
     contact: str = "bilateral"
+    acceleration: float = 0.0
+    v_min: float = 0.0
+    v_max: float | None = None
+    speed_table: SpeedTable | None = None
+    direction: int = 1
+    entry_time: float | None = None
+    other_trains: tuple[TrainRun, ...] = ()
+    train_name: str | None = None
+
+    def runs(self) -> tuple[TrainRun, ...]:
+        """Every train of the analysis as a :class:`~solver.scenario.TrainRun`, the first train (the
+        analysis's own fields) first, named "train 1", "train 2" … where they have no name."""
+        first = TrainRun(self.train, self.track, self.speed, self.acceleration, self.v_min, self.v_max,
+                         self.speed_table, self.direction, self.start, self.entry_time, self.irregularity,
+                         self.train_name)
+        runs = (first, *self.other_trains)
+        return tuple(r if r.name else replace(r, name=f"train {k + 1}") for k, r in enumerate(runs))
 
     def check(self) -> None:
         """Raise ``SolverError`` listing every bad setting: one fault per setting (entity
@@ -121,10 +148,11 @@ class Analysis:
             if value not in options:
                 bad(field, f"{what} '{value}' is not known; use {' or '.join(options)}", value, " or ".join(options))
 
-        if not (number(self.speed) and self.speed >= 0):
-            bad("speed", f"speed (m/s) must be a finite number ≥ 0, got {self.speed!r}", self.speed,
-                "a finite number ≥ 0 (m/s)")
-        elif self.speed == 0 and self.duration is None:
+        runs = self.runs()
+        faults.extend(runs[0].faults("analysis"))
+        for k, r in enumerate(runs[1:]):
+            faults.extend(r.faults("other train", k))
+        if not faults and self.duration is None and all(r.profile == Constant(0.0) for r in runs):
             bad("speed", "a standing train (speed 0) needs a duration", self.speed, "a duration > 0 s, or speed > 0")
         positive("dt", "time step dt (s)", self.dt, "s")
         positive("f_interest", "frequency of interest (Hz)", self.f_interest, "Hz")
@@ -133,9 +161,6 @@ class Analysis:
         if not (number(self.tail) and self.tail >= 0):
             bad("tail", f"tail must be a finite number ≥ 0 s, got {self.tail!r}", self.tail,
                 "a finite number ≥ 0 (s)")
-        if self.start is not None and not number(self.start):
-            bad("start", f"start position must be a finite number (m), got {self.start!r}", self.start,
-                "a finite number (m), or None")
         known("interpolation", "interpolation", self.interpolation, INTERPOLATIONS)
         if not (isinstance(self.knots_per_element, int) and self.knots_per_element >= 1):
             bad("knots_per_element", f"knots per element must be a whole number ≥ 1, got {self.knots_per_element!r}",
