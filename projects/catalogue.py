@@ -33,6 +33,8 @@ from solver.hslm import HSLM_A
 from solver.irregularity import FRA_A, GERMAN_AV, Irregularity, generate_profile
 from solver.irregularity import INTERPOLATIONS as IRREGULARITY_INTERPOLATIONS
 from solver.metrics import limit_quantities
+from solver.motion import TABLE_BY
+from solver.scenario import TrainRun
 from solver.structure import StructureBuilder
 from solver.track import INTERPOLATIONS, Track
 from solver.vehicles import Train
@@ -179,6 +181,25 @@ def _enough_points(good, value, scope):
             for k, (q, p) in enumerate(zip(points, points[1:]), start=1) if not p[0] > q[0]][:MAX_ITEM_PROBLEMS]
 
 
+def _profile_points(good, value, scope):
+    """x strictly increasing, times ≥ 0 (by time), speeds ≥ 0: the rows of a
+    :class:`solver.motion.SpeedTable`."""
+    points, by = good.get("points"), good.get("by")
+    if points is None or by is None:
+        return []
+    unit = "s" if by == "time" else "m"
+    out = []
+    for k, (x, v) in enumerate(points):
+        if by == "time" and x < 0:
+            out.append(("points", f"t = {x:g} s is negative; accepted: times ≥ 0 s", (("point", k),)))
+        if k and not x > points[k - 1][0]:
+            out.append(("points", f"{by} {x:g} {unit} is not greater than the previous point's "
+                                  f"{points[k - 1][0]:g} {unit}; accepted: {by} strictly increasing", (("point", k),)))
+        if v < 0:
+            out.append(("points", f"v = {v:g} m/s is negative; accepted: speeds ≥ 0 m/s", (("point", k),)))
+    return out[:MAX_ITEM_PROBLEMS]
+
+
 #: The accepted spectrum levels of each psd family (see ``solver.irregularity.psd``).
 LEVELS = {"FRA": integer(min(FRA_A), max(FRA_A)), "German": one_of(*GERMAN_AV)}
 
@@ -246,10 +267,87 @@ def _template_parameters(good, value, scope):
 
 # ---- analyses and sweeps ---------------------------------------------------------------------------
 
+#: Directions of travel → the solver's ``direction`` (:data:`solver.scenario.DIRECTIONS`).
+DIRECTIONS = {"forward": 1, "backward": -1}
+#: Most trains an analysis may run besides its own (``other_trains``).
+MAX_OTHER_TRAINS = 8
+#: Which trains a sweep sets the speed of: the analysis's own (the first) or every train.
+SWEEP_SPEED_OF = ("first", "all")
+
+
+def _standing(run: dict) -> bool:
+    """A train (the analysis's fields, or an ``other_trains`` item) that never moves: speed 0, no
+    acceleration > 0 and no speed profile."""
+    return run.get("speed") == 0 and (run.get("acceleration") or 0) <= 0 and run.get("speed_profile") is None
+
+
 def _speed_needs_duration(good, value, scope):
-    if good.get("speed") == 0 and value.get("duration") is None:
-        return [("speed", "0 m/s (a standing train) needs a duration; accepted: a duration > 0 s, or speed > 0")]
+    """Speed 0 needs a duration only when every train of the analysis stands (none ever moves)."""
+    others = value.get("other_trains") if isinstance(value.get("other_trains"), list) else []
+    if (good.get("speed") == 0 and _standing(value) and value.get("duration") is None
+            and all(isinstance(o, dict) and _standing(o) for o in others)):
+        every = " and so does every other train" if others else ""
+        return [("speed", f"0 m/s (a standing train{every}) needs a duration; accepted: a duration > 0 s, or "
+                          "speed > 0")]
     return []
+
+
+def _profile_of(good, scope) -> dict | None:
+    """The speed_profiles row a run's (valid) ``speed_profile`` names, None if none."""
+    ref_id = good.get("speed_profile")
+    row = scope.rows.get("speed_profiles", {}).get(ref_id) if scope is not None and isinstance(ref_id, str) else None
+    return row if isinstance(row, dict) else None
+
+
+def _run_timing(good, value, scope):
+    """A start or an entry time, not both; an entry time needs a speed given in time (not a
+    position profile: where the train is when follows from its start)."""
+    if good.get("entry_time") is None:
+        return []
+    if good.get("start") is not None:
+        return [("entry_time", f"{good['entry_time']:g} s is given with start = {good['start']:g} m; accepted: a "
+                               "start or an entry time, not both")]
+    profile = _profile_of(good, scope)
+    if profile is not None and profile.get("by") == "position":
+        return [("entry_time", f"{good['entry_time']:g} s with speed profile '{good['speed_profile']}', which is "
+                               "by position; accepted: a start (m) instead, or a profile by time")]
+    return []
+
+
+def _speed_limits(good, value, scope):
+    """v_min ≤ v_max, and an accelerating train's initial speed within them (without a profile)."""
+    lo, hi, v = good.get("v_min", 0.0), good.get("v_max"), good.get("speed")
+    if hi is not None and hi < lo:
+        return [("v_max", f"{hi:g} m/s is below v_min = {lo:g} m/s; accepted: v_max ≥ v_min")]
+    if v is not None and good.get("speed_profile") is None and not lo <= v <= (math.inf if hi is None else hi):
+        upper = "∞" if hi is None else f"{hi:g}"
+        return [("speed", f"{v:g} m/s is outside [v_min, v_max] = [{lo:g}, {upper}] m/s; accepted: a speed "
+                          "within them")]
+    return []
+
+
+def _sweep_constant_speeds(good, value, scope):
+    """A sweep runs constant speeds: the trains it sets the speed of (``sweep.speed_of``: the first,
+    or all) have no acceleration and no speed profile."""
+    sweep = good.get("sweep")
+    if sweep is None:
+        return []
+    runs = [("the analysis's train", value)]
+    if sweep.get("speed_of", SWEEP_SPEED_OF[0]) == "all":
+        runs += [(f"other train {k + 1}", o) for k, o in enumerate(value.get("other_trains") or [])
+                 if isinstance(o, dict)]
+    out = []
+    for who, run in runs:
+        what = []
+        if run.get("acceleration") not in (None, 0):
+            what.append(f"acceleration {show(run['acceleration'])} m/s²")
+        if run.get("speed_profile") is not None:
+            what.append(f"speed profile {show(run['speed_profile'])}")
+        if what:
+            out.append(("sweep", f"the sweep sets constant speeds, but {who} has {' and '.join(what)}; accepted: "
+                                 "acceleration 0 and no speed_profile for every swept train (speed_of 'first': "
+                                 "the analysis's own)"))
+    return out[:MAX_ITEM_PROBLEMS]
 
 
 #: The entries of ``bridge`` that size a modal model (one of them needed with 'modal').
@@ -488,6 +586,18 @@ IRREGULARITY_PSD = _spec("irregularity_psd", "irregularity", {
                  default=solver_default(generate_profile, "taper"),
                  tip="m, at most length/2"),
 }, (_psd_level,))
+SPEED_PROFILE = _spec("speed_profile", "speed profile", {
+    "id": ID_FIELD,
+    "by": req(one_of(*TABLE_BY), header="By", solver="by",
+              tip="time: v linear in t between points; position: constant acceleration between points (v² "
+                  "linear in the front wheel's track coordinate s)"),
+    "points": req(ListOf("a list of points [x, v]: x in s (by time) or m (by position), v in m/s (at least one)",
+                         noun="point", min_length=1,
+                         item=vector(2, finite(), "a pair [x, v] of finite numbers: s or m, and m/s")),
+                  header="Points", column=False, solver=("x", "v"),
+                  tip="[x, v] rows, x strictly increasing; before the first and after the last the speed is "
+                      "that point's"),
+}, (_profile_points,), "a train's speed v (m/s) tabulated in time (s) or in track position (m)")
 VEHICLE_TEMPLATE = _spec("vehicle_template", "vehicle", {
     "id": ID_FIELD, "template": req(one_of(*TEMPLATES), header="Template"),
     "parameters": opt(Check(OBJECT.accepted, OBJECT.test, {
@@ -627,8 +737,57 @@ SWEEP = _spec("sweep", "sweep", {
                            item=Object("an object {member, end}", spec=SWEEP_SECTION)), default=[], absent="none",
                     tip="member ends where the bending moment M_y and shear force V_z are assessed: their dynamic "
                         "enhancement φ′_dyn and design values (EN 1991-2 6.4.6.5, to verify)"),
+    "speed_of": opt(one_of(*SWEEP_SPEED_OF), header="Speed of", default=SWEEP_SPEED_OF[0],
+                    tip="'first': the sweep sets the speed of the analysis's own train, the other trains keep "
+                        "theirs; 'all': of every train"),
 }, (_sweep_size, _variant_ids, _distinct_sections), f"a speed sweep: every train at every speed on every variant (at "
                                                     f"most {MAX_SWEEP_CASES} cases)")
+_R = TrainRun  # the solver's defaults of a train's run (the same for the first train and the others)
+#: A train's speed profile beyond a constant speed (the analysis's own train, and each other train).
+RUN_PROFILE = {
+    "acceleration": opt(finite("m/s²"), header="Acceleration", unit="m/s²", column=False, solver="acceleration",
+                        default=solver_default(_R, "acceleration"),
+                        tip="constant acceleration from t = 0, negative to brake, until the speed reaches v_min or "
+                            "v_max"),
+    "v_min": opt(non_negative("m/s"), header="v min", unit="m/s", column=False, solver="v_min",
+                 default=solver_default(_R, "v_min"), tip="a braking train slows down to this speed (0: it stops)"),
+    "v_max": opt_null(positive("m/s"), header="v max", unit="m/s", column=False, solver="v_max",
+                      default=solver_default(_R, "v_max"), absent="no limit",
+                      tip="an accelerating train speeds up to this speed"),
+    "speed_profile": opt_null(ref("speed_profiles", "speed profile"), header="Speed profile", column=False,
+                              solver="speed_table", default=solver_default(_R, "speed_table"),
+                              absent="the speed and acceleration",
+                              tip="a row of speed_profiles: v tabulated in time or position; replaces the speed "
+                                  "and the acceleration"),
+    "direction": opt(one_of(*DIRECTIONS), header="Direction", column=False, solver="direction",
+                     default=next(k for k, d in DIRECTIONS.items() if d == solver_default(_R, "direction")),
+                     tip="forward: along the track's members (s increasing); backward: against them, entering "
+                         "at the track's last joint"),
+}
+#: Where a train is at t = 0: a start position, or the time it enters the track.
+RUN_TIMING = {
+    "start": opt_null(finite("m"), header="Start", unit="m", column=False, solver="start",
+                      default=solver_default(_R, "start"),
+                      tip="track coordinate of the front wheel at t = 0",
+                      absent="from the entry time, else two track elements before the track's entry joint"),
+    "entry_time": opt_null(non_negative("s"), header="Entry time", unit="s", column=False, solver="entry_time",
+                           default=solver_default(_R, "entry_time"), absent="from the start",
+                           tip="time at which the front wheel passes the track's entry joint (its first joint "
+                               "forward, its last backward); not with start"),
+}
+OTHER_TRAIN = _spec("other_train", "other train", {
+    "train": req(ref("trains", "train"), header="Train", solver="train"),
+    "track": req(ref("tracks", "track"), header="Track", solver="track"),
+    "speed": req(non_negative("m/s"), header="Speed", unit="m/s", solver="speed",
+                 tip="the initial speed with an acceleration"),
+    **RUN_PROFILE, **RUN_TIMING,
+    "irregularity": opt(ref("irregularities", "irregularity"), header="Irregularity", solver="irregularity",
+                        absent="the analysis's irregularity",
+                        tip="the rail irregularity of its track, in that track's coordinate s"),
+}, (_run_timing, _speed_limits), "a further train of an analysis, on its own track with its own speed profile")
+OTHER_TRAINS = ListOf(f"a list of other trains {{{', '.join(OTHER_TRAIN.fields)}}} (at most {MAX_OTHER_TRAINS})",
+                      noun="other train", item=Object("an object {train, track, speed, …}", spec=OTHER_TRAIN),
+                      test=lambda value: len(value) <= MAX_OTHER_TRAINS, json={"maxItems": MAX_OTHER_TRAINS})
 BRIDGE = _spec("bridge", "bridge", {
     "representation": req(one_of("full", "modal"), header="Bridge", solver="representation"),
     "n_modes": opt_null(integer(1), header="Modes", solver="n_modes", tip="modes kept (lowest first)",
@@ -644,16 +803,15 @@ ANALYSIS = _spec("analysis", "analysis", {
     "id": ID_FIELD,
     "train": req(ref("trains", "train"), header="Train", solver="train"),
     "track": req(ref("tracks", "track"), header="Track", solver="track"),
-    "speed": req(non_negative("m/s"), header="Speed", unit="m/s", solver="speed", tip="0 only with a duration"),
+    "speed": req(non_negative("m/s"), header="Speed", unit="m/s", solver="speed",
+                 tip="the initial speed with an acceleration; 0 only with a duration"),
+    **RUN_PROFILE,
     "dt": req(positive("s"), header="Δt", unit="s", solver="dt", tip="time step"),
     "duration": opt_null(positive("s"), header="Duration", unit="s", solver="duration",
                          default=solver_default(_A, "duration"), absent="until the train has left, plus the tail"),
     "tail": opt(non_negative("s"), header="Tail", unit="s", column=False, solver="tail",
                 default=solver_default(_A, "tail"), tip="free vibration after the train has left"),
-    "start": opt_null(finite("m"), header="Start", unit="m", column=False, solver="start",
-                      default=solver_default(_A, "start"),
-                      tip="track coordinate of the front wheel at t = 0",
-                      absent="two track elements before the first track joint"),
+    **RUN_TIMING,
     "irregularity": opt_null(ref("irregularities", "irregularity"), header="Irregularity", solver="irregularity",
                              default=solver_default(_A, "irregularity"), absent="none"),
     "interpolation": opt(one_of(*INTERPOLATIONS), header="Interpolation", column=False, solver="interpolation",
@@ -684,8 +842,11 @@ ANALYSIS = _spec("analysis", "analysis", {
     "f_interest": opt(positive("Hz"), header="f interest", unit="Hz", column=False, solver="f_interest",
                       default=solver_default(_A, "f_interest"),
                       tip="highest frequency of interest, for the time-step check"),
+    "other_trains": opt(OTHER_TRAINS, column=False, solver="other_trains", default=[], absent="none: one train",
+                        tip="further trains of the scenario, each on its track with its own speed, direction and "
+                            "start (e.g. two trains meeting on a double-track bridge)"),
     "sweep": opt(Object(f"an object {{{', '.join(SWEEP.fields)}}}", spec=SWEEP), column=False),
-}, (_speed_needs_duration,))
+}, (_speed_needs_duration, _run_timing, _speed_limits, _sweep_constant_speeds))
 DESIGN_LIMIT = _spec("design_limit", "design limit", {
     "id": ID_FIELD, "quantity": req(one_of(*LIMIT_QUANTITIES), header="Quantity"),
     "limit": req(Check(f"a finite number > 0, in the quantity's SI unit ({LIMIT_UNITS}, or × line speed for "
@@ -724,6 +885,7 @@ TABLE_SPECS: dict[str, Spec | Variants] = {
                                         "dashpots", "masses")},
     "joint_loads": JOINT_LOAD, "member_loads": MEMBER_LOAD, "tracks": TRACK,
     "irregularities": Variants("kind", {"points": IRREGULARITY_POINTS, "psd": IRREGULARITY_PSD}),
+    "speed_profiles": SPEED_PROFILE,
     "vehicles": Variants("template", {**{t: VEHICLE_TEMPLATE for t in TEMPLATES}, "custom": VEHICLE_CUSTOM}),
     "trains": TRAIN, "analyses": ANALYSIS, "design_limits": DESIGN_LIMIT,
 }

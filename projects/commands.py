@@ -91,7 +91,8 @@ OPTIONAL_SETTINGS = tuple(k for k, f in PROJECT.fields.items() if not f.required
 DEFAULT_PREFIXES = {
     "materials": "MAT", "sections": "SEC", "joints": "J", "members": "M", "rigid_links": "RL",
     "springs": "SP", "dashpots": "DP", "masses": "MS", "joint_loads": "JL", "member_loads": "ML",
-    "tracks": "T", "irregularities": "IRR", "vehicles": "V", "trains": "TR", "analyses": "A",
+    "tracks": "T", "irregularities": "IRR", "speed_profiles": "SPD", "vehicles": "V", "trains": "TR",
+    "analyses": "A",
 }
 
 #: In a reference's path: every item of the list there.
@@ -140,7 +141,10 @@ REFERENCES = (
     _ref("tracks", "members[]", "members", drop=True),
     _ref("trains", "cars[].vehicle", "vehicles"),
     _ref("analyses", "train", "trains"), _ref("analyses", "track", "tracks"),
-    _ref("analyses", "irregularity", "irregularities"),
+    _ref("analyses", "irregularity", "irregularities"), _ref("analyses", "speed_profile", "speed_profiles"),
+    _ref("analyses", "other_trains[].train", "trains"), _ref("analyses", "other_trains[].track", "tracks"),
+    _ref("analyses", "other_trains[].irregularity", "irregularities"),
+    _ref("analyses", "other_trains[].speed_profile", "speed_profiles"),
     _ref("analyses", "output_joints[]", "joints", drop=True),
     _ref("analyses", "output_members[]", "members", drop=True),
     _ref("analyses", "sweep.trains[]", "trains", drop=True, unset_empty=True),

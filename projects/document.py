@@ -17,12 +17,12 @@ import json
 from dataclasses import dataclass, field
 
 FORMAT = "vtsi-project"
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 
 #: Every table of a project, in file order.
 TABLES = (
     "materials", "sections", "joints", "members", "rigid_links", "springs", "dashpots", "masses",
-    "joint_loads", "member_loads", "tracks", "irregularities", "vehicles", "trains", "analyses",
+    "joint_loads", "member_loads", "tracks", "irregularities", "speed_profiles", "vehicles", "trains", "analyses",
 )
 #: Top-level keys that are not tables, with their defaults.
 SETTINGS = {"name": "", "description": "", "self_weight": True, "damping": None}

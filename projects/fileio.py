@@ -29,10 +29,19 @@ def _v1_to_v2(data: dict) -> dict:
     return data
 
 
+def _v2_to_v3(data: dict) -> dict:
+    """Version 3 adds traffic scenarios: the top-level ``speed_profiles`` table and, on an analysis,
+    its train's ``acceleration``, ``v_min``, ``v_max``, ``speed_profile``, ``direction`` and
+    ``entry_time``, its ``other_trains`` and its sweep's ``speed_of`` — all optional, absent meaning
+    one train at a constant speed entering forward, as before. A version-2 document has none of
+    them and means the same as version 3: it is returned as it is (loading adds the empty table)."""
+    return data
+
+
 #: Version N → a function turning a version-N document into a version-N+1 one. It gets a copy it
 #: may change and must accept any content (validation runs after the migrations); :func:`migrate`
 #: sets ``schema_version`` itself.
-MIGRATIONS: dict[int, Callable[[dict], dict]] = {1: _v1_to_v2}
+MIGRATIONS: dict[int, Callable[[dict], dict]] = {1: _v1_to_v2, 2: _v2_to_v3}
 
 #: Top-level keys in the order they are written; any others (an invalid document) follow.
 KEY_ORDER = ("format", "schema_version", *document.SETTINGS, *document.TABLES)

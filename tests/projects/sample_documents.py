@@ -29,7 +29,7 @@ def complete_document() -> dict:
     }
     return {
         "format": "vtsi-project",
-        "schema_version": 2,
+        "schema_version": 3,
         "name": "Two-span test girder",
         "description": "Hand-made for the tests: every table once.",
         "self_weight": True,

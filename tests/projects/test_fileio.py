@@ -218,16 +218,18 @@ def test_importing_projects_does_not_import_qt():
     subprocess.run([sys.executable, "-c", code], check=True, cwd=Path(projects.__file__).parents[1])
 
 
-def test_a_version_1_file_loads_and_saves_as_version_2_with_the_same_content(tmp_path):
-    """Version 2 only adds the optional ``assessment`` object: a v1 file (the complete sample written
-    as v1) loads unchanged but for its version, and saves as v2 — the same document plus the version."""
+def test_a_version_1_file_loads_and_saves_as_the_current_version_with_the_same_content(tmp_path):
+    """Versions 2 and 3 only add optional content (the ``assessment`` object; traffic scenarios,
+    tests/projects/test_scenario_format.py): a v1 file (the complete sample written as v1) loads
+    unchanged but for its version, and saves as the current version — the same document plus the
+    version."""
     v1 = complete_document() | {"schema_version": 1}
     (tmp_path / "old.vtsi.json").write_text(json.dumps(v1), encoding="utf-8")
     project = load_project(tmp_path / "old.vtsi.json")
-    assert document.SCHEMA_VERSION == 2 and project.data["schema_version"] == 2
+    assert document.SCHEMA_VERSION == 3 and project.data["schema_version"] == 3
     assert "assessment" not in project.data
     assert {k: v for k, v in project.data.items() if k != "schema_version"} == \
         {k: v for k, v in Project(complete_document()).data.items() if k != "schema_version"}
     save_project(project, tmp_path / "new.vtsi.json")
     saved = json.loads((tmp_path / "new.vtsi.json").read_text("utf-8"))
-    assert saved == Project(copy.deepcopy(v1)).data | {"schema_version": 2}
+    assert saved == Project(copy.deepcopy(v1)).data | {"schema_version": 3}
