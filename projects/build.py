@@ -7,7 +7,8 @@ builds template cars to report what their templates refuse) both need:
   ``structure``) to a :class:`solver.structure.StructureBuilder`, each row through the verb of its
   kind with the keyword arguments the catalogue says its fields feed (:func:`arguments`), and
   keeps the id of every solver index (:class:`~projects.solver_problems.Ids`);
-* :func:`vehicle_of` and :func:`irregularity_of` build one row's solver object.
+* :func:`vehicle_of`, :func:`irregularity_of` and :func:`speed_table_of` build one row's solver
+  object.
 
 Every failure is a :class:`~projects.errors.ProjectError` whose problems name rows and fields
 (:mod:`projects.solver_problems`); the rows are assumed valid (:func:`projects.validation.check`).
@@ -18,6 +19,7 @@ import inspect
 
 from solver import Irregularity, StructureBuilder, Vehicle, assemble, generate_profile, psd
 from solver.errors import SolverError
+from solver.motion import SpeedTable
 from solver.vehicles import vehicle_from_structure
 from solver.vehicles.templates import TEMPLATES
 
@@ -166,3 +168,10 @@ def irregularity_of(row: dict) -> Irregularity:
     except SolverError as e:
         raise ProjectError(problems_of(e, Ids(rows={"irregularities": rid}), ("irregularities", rid, None)),
                            title=f"irregularity '{rid}' cannot be built") from None
+
+
+def speed_table_of(row: dict) -> SpeedTable:
+    """The solver :class:`~solver.motion.SpeedTable` of one speed_profiles row: its ``by`` and its
+    points [x, v] as the rows (x: s by time, m by position; v: m/s)."""
+    x, v = zip(*row["points"])
+    return SpeedTable(by=row["by"], x=tuple(float(q) for q in x), v=tuple(float(q) for q in v))

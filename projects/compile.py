@@ -30,16 +30,18 @@ problem on the analysis.
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Generator
 
 from solver import Analysis, FullModel, ModalModel, Progress, SolverError, Track, Train, integrator
+from solver.scenario import TrainRun
 from solver.track import resolve_track
 from solver.vehicles import check_vehicle
 
-from .build import StructureTables, arguments, irregularity_of, vehicle_of
-from .catalogue import ANALYSIS, BRIDGE, DAMPING, TRACK
+from .build import StructureTables, arguments, irregularity_of, speed_table_of, vehicle_of
+from .catalogue import ANALYSIS, BRIDGE, DAMPING, DIRECTIONS, OTHER_TRAIN, TABLE_SPECS, TRACK
 from .document import Project
 from .errors import Problem, ProjectError
 from .solver_problems import Ids, problem_of, problems_of
@@ -59,10 +61,16 @@ class Compiled:
     joint_ids : bridge joint index → id (all joints, table order).
     member_ids : bridge frame-member index → id (members of type "beam", table order).
     truss_ids : bridge truss index → id (members of type "truss").
-    car_vehicle_ids : the vehicle id of each car of the train, front to back.
-    wheel_labels : the train's wheel labels ("car 1: wheel 2"), one per constrained wheel (= λ column).
-    axle_labels : moving-force axle labels ("car 1: axle 2"), one per axle (= ``results.axle_s`` column).
-    vehicle_dof_labels : the train's DOF labels ("car 2: bogie 1 z") (= ``results.vehicle_u`` column).
+    car_vehicle_ids : the vehicle id of each car, front to back, train by train (the first train's
+        cars first: the solver's global car index).
+    wheel_labels : the wheel labels ("car 1: wheel 2"), one per constrained wheel (= λ column); with
+        several trains each is prefixed by its train's name ("ICE3: car 1: wheel 2").
+    axle_labels : moving-force axle labels ("car 1: axle 2"), one per axle (= ``results.axle_s`` column),
+        prefixed likewise.
+    vehicle_dof_labels : the DOF labels ("car 2: bogie 1 z") (= ``results.vehicle_u`` column), prefixed
+        likewise.
+    train_names : the name of each train of the analysis, first train first: its train id, with
+        " (2)", " (3)" … when the same train runs more than once (= ``results.train_names``).
     output_joint_ids, output_member_ids : the requested outputs, in the order of
         ``results.joints`` and ``results.members``.
     warnings : messages found while compiling that do not stop a run (track geometry).
@@ -84,6 +92,7 @@ class Compiled:
     train_id: str | None = None
     irregularity_id: str | None = None
     warnings: tuple[str, ...] = ()
+    train_names: tuple[str, ...] = ()
 
     @cached_property
     def _joint_lookup(self) -> dict[str, int]:
@@ -112,7 +121,7 @@ def _find(project: Project, table: str, id_, owner: tuple[str, str, str], field:
     """The row ``id_`` of ``table``, else a problem on ``owner``'s (table, id) ``field``."""
     row = project.find(table, id_) if isinstance(id_, str) else None
     if row is None:
-        entity = table.removesuffix("s") if table != "irregularities" else "irregularity"
+        entity = TABLE_SPECS[table].entity
         names = ", ".join(f"'{i}'" for i in project.ids(table)[:8])
         raise ProjectError([Problem(owner[0], owner[1], field, f"{entity} {id_!r} does not exist"
                                     + (f" ({table}: {names})" if names else f" (there are no {table})"), owner[2])])
@@ -197,6 +206,78 @@ def _representation(row: dict):
     return FullModel()
 
 
+def run_names(train_ids) -> tuple[str, ...]:
+    """The name of each train of an analysis (first train first): its train id, " (2)", " (3)" …
+    added when the same train runs again."""
+    seen: dict[str, int] = {}
+    out = []
+    for tid in train_ids:
+        seen[tid] = seen.get(tid, 0) + 1
+        out.append(tid if seen[tid] == 1 else f"{tid} ({seen[tid]})")
+    return tuple(out)
+
+
+def run_labels(names, trains, numbered_axles: bool = False) -> dict:
+    """``wheel_labels``, ``axle_labels`` and ``vehicle_dof_labels`` of the trains of an analysis
+    (:class:`Compiled`), train by train; with several trains each label starts with its train's
+    name. ``numbered_axles``: the first train's axles are "axle k" (a library train) rather than
+    "car c: axle k"."""
+    def named(name, labels):
+        return [f"{name}: {label}" for label in labels] if len(trains) > 1 else list(labels)
+
+    def axles(train, plain):
+        moving = [(c, car) for c, car in enumerate(train.cars) if car.is_moving_force]
+        if plain:
+            return [f"axle {k + 1}" for k in range(sum(car.n_wheels for _, car in moving))]
+        return [f"car {c + 1}: axle {k + 1}" for c, car in moving for k in range(car.n_wheels)]
+
+    return dict(
+        wheel_labels=tuple(x for n, t in zip(names, trains) for x in named(n, t.wheel_labels)),
+        axle_labels=tuple(x for k, (n, t) in enumerate(zip(names, trains))
+                          for x in named(n, axles(t, numbered_axles and k == 0))),
+        vehicle_dof_labels=tuple(x for n, t in zip(names, trains) for x in named(n, t.dof_labels)))
+
+
+def _run_profile(project: Project, run: dict, owner: tuple[str, str, str], field: str) -> dict:
+    """The solver's ``direction`` (±1) and ``speed_table`` (or None) of a train's run: the analysis
+    row's own fields, or an ``other_trains`` item's."""
+    profile = run.get("speed_profile")
+    return {"direction": DIRECTIONS[run.get("direction", "forward")],
+            "speed_table": None if profile is None else speed_table_of(_find(project, "speed_profiles", profile,
+                                                                             owner, field))}
+
+
+def _other_runs(project: Project, row: dict, tables: StructureTables, asm, irregularity, names) -> tuple:
+    """(runs, trains' car vehicle ids, warnings): the analysis's ``other_trains`` as solver
+    :class:`~solver.scenario.TrainRun` s named ``names``; absent irregularity: the analysis's."""
+    aid = row["id"]
+    owner = ("analysis", aid, "analyses")
+    runs, cars, warnings, problems = [], [], [], []
+    for k, item in enumerate(row.get("other_trains") or []):
+        try:
+            track_row = _find(project, "tracks", item["track"], owner, "other_trains")
+            track = _track(track_row, tables)
+            try:
+                warnings += resolve_track(asm, track).warnings
+            except SolverError as e:
+                raise ProjectError(problems_of(e, Ids(tables.ids.structure, {"analyses": aid,
+                                                                             "tracks": track_row["id"]}),
+                                               ("analyses", aid, "other_trains"))) from None
+            train, car_ids = _train(project, _find(project, "trains", item["train"], owner, "other_trains"))
+            irr = irregularity if item.get("irregularity") is None else irregularity_of(
+                _find(project, "irregularities", item["irregularity"], owner, "other_trains"))
+        except ProjectError as error:
+            problems += error.problems
+            continue
+        runs.append(TrainRun(train=train, track=track, irregularity=irr, name=names[k + 1],
+                             **{**arguments(OTHER_TRAIN, item, TrainRun),
+                                **_run_profile(project, item, owner, "other_trains")}))
+        cars += car_ids
+    if problems:
+        raise ProjectError(list(dict.fromkeys(problems)))
+    return tuple(runs), tuple(cars), tuple(warnings)
+
+
 def _compile(project: Project, analysis_id) -> Compiled:
     row = _analysis_row(project, analysis_id)
     aid = row["id"]
@@ -218,12 +299,15 @@ def _compile(project: Project, analysis_id) -> Compiled:
                                                                      "irregularity"))
     train_row = _find(project, "trains", row.get("train"), owner, "train")
     train, car_ids = _train(project, train_row)
+    names = run_names([train_row["id"], *(o.get("train") for o in row.get("other_trains") or [])])
     ids = Ids(tables.ids.structure, {"analyses": aid, "tracks": track_row["id"], "trains": train_row["id"],
                                      **({"irregularities": irr_id} if irr_id else {})}, cars=car_ids)
     try:
         geometry = resolve_track(asm, track)
     except SolverError as e:
         raise ProjectError(problems_of(e, ids, ("analyses", aid, "track"))) from None
+    others, other_cars, other_warnings = _other_runs(project, row, tables, asm, irregularity, names)
+    ids = dataclasses.replace(ids, cars=car_ids + other_cars)
 
     out_joints, bad = _outputs(row, "output_joints", tables.index["joints"], "joint")
     out_members, bad_members = _outputs(row, "output_members", tables.frames, "member", tables.truss)
@@ -232,24 +316,24 @@ def _compile(project: Project, analysis_id) -> Compiled:
     try:
         analysis = Analysis(structure=asm, train=train, track=track, irregularity=irregularity,
                             representation=_representation(row), output_joints=tuple(out_joints),
-                            output_members=tuple(out_members), **arguments(ANALYSIS, row, Analysis))
+                            output_members=tuple(out_members),
+                            **{**arguments(ANALYSIS, row, Analysis), **_run_profile(project, row, owner, "speed_profile"),
+                               "other_trains": others, "train_name": names[0]})
         analysis.check()
     except SolverError as e:
         raise ProjectError(problems_of(e, ids, ("analyses", aid, None))) from None
 
     joint_ids, member_ids = tables.ids.structure.get("joint", []), tables.ids.structure.get("member", [])
-    axle_labels = tuple(f"car {c + 1}: axle {k + 1}" for c, car in enumerate(train.cars) if car.is_moving_force
-                        for k in range(car.n_wheels))
     return Compiled(
         analysis=analysis, project_hash=project.content_hash(), analysis_id=aid,
         joint_ids=tuple(joint_ids), member_ids=tuple(member_ids),
         truss_ids=tuple(tables.ids.structure.get("truss", [])),
-        wheel_labels=tuple(train.wheel_labels), axle_labels=axle_labels, vehicle_dof_labels=tuple(train.dof_labels),
-        car_vehicle_ids=car_ids,
+        **run_labels(names, [train, *(r.train for r in others)]),
+        car_vehicle_ids=ids.cars, train_names=names,
         output_joint_ids=tuple(joint_ids[j] for j in out_joints),
         output_member_ids=tuple(member_ids[e] for e in out_members),
         track_id=track_row["id"], train_id=train_row["id"], irregularity_id=irr_id,
-        warnings=tuple(geometry.warnings),
+        warnings=tuple(dict.fromkeys((*geometry.warnings, *other_warnings))),
     )
 
 

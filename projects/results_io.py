@@ -19,6 +19,8 @@ File layout (``format`` = "vtsi-results", ``format_version`` = 1; SI units, see 
     /wheels/lam (N, nw), /wheels/s (N+1, nw), /wheels/member (N+1, nw: row in /ids/members, −1 off the
                          bridge), /wheels/car (nw,), /wheels/labels (nw,)
     /axles/s (N+1, na), /axles/loads (na,), /axles/labels (na,)
+    /wheels/train (nw,), /axles/train (na,) each wheel's and axle's train (0-based), /train_names (nt,)
+                         (files written before traffic scenarios have none: one train, "train 1")
     /joints/ids (no,), /joints/u, /joints/v (N+1, no, 6), /joints/a (N, no, 6)
     /vehicle/u, /vehicle/v (N+1, nd), /vehicle/a (N, nd), /vehicle/labels (nd,), /vehicle/car_vehicle_ids,
                          /vehicle/car (nd,) each DOF's car (0-based), its role (solver.vehicles.DofRole)
@@ -58,6 +60,8 @@ __all__ = ["FORMAT", "FORMAT_VERSION", "UNITS", "ContactRecord", "ResultsFile", 
 #: The float columns of /contact_loss, in ContactLoss's order after the wheel.
 LOSS_FIELDS = ("start", "end", "s_start", "s_end", "height", "impact")
 FORMAT = "vtsi-results"
+#: The name of the one train of results that name none (solver.analysis.Analysis.runs).
+SINGLE_TRAIN = "train 1"
 FORMAT_VERSION = 1
 COMPONENTS = ("ux", "uy", "uz", "rx", "ry", "rz")
 #: Units of a joint's six components for displacement, velocity, acceleration.
@@ -98,6 +102,8 @@ class ResultsFile:
     ``member_forces``, rows of the envelopes and static arrays follow ``joint_ids``; ``wheel_member``
     is a row of ``member_ids`` (−1 off the bridge). ``vehicle_roles`` and ``vehicle_car`` say what
     each column of ``vehicle_u/v/a`` is (role in its car, 0-based car), ``vehicle_labels`` how it reads.
+    ``wheel_train`` / ``axle_train`` give each wheel's / axle's train (0-based, a position in
+    ``train_names``); left out (None) they are those of one train named "train 1".
     """
 
     project_hash: str
@@ -153,6 +159,19 @@ class ResultsFile:
     path: Path | None = field(default=None, compare=False)
     contact_loss: tuple[ContactLoss, ...] = ()
     gap: np.ndarray | None = None
+    wheel_train: np.ndarray | None = None
+    axle_train: np.ndarray | None = None
+    train_names: tuple[str, ...] = ()
+
+    def __post_init__(self):
+        """One train ("train 1") where the trains are left out (results of versions before traffic
+        scenarios)."""
+        if self.wheel_train is None:
+            object.__setattr__(self, "wheel_train", np.zeros(np.shape(self.lam)[-1], dtype=np.int64))
+        if self.axle_train is None:
+            object.__setattr__(self, "axle_train", np.zeros(np.shape(self.axle_s)[-1], dtype=np.int64))
+        if not self.train_names:
+            object.__setattr__(self, "train_names", (SINGLE_TRAIN,))
 
     # ---- construction -----------------------------------------------------------------------------
     @classmethod
@@ -197,6 +216,9 @@ class ResultsFile:
             energy=None if results.energy is None else _arr(results.energy),
             contact_loss=tuple(getattr(results, "contact_loss", ())),
             gap=None if getattr(results, "gap", None) is None else _arr(results.gap),
+            wheel_train=_ints_or_none(getattr(results, "wheel_train", None)),
+            axle_train=_ints_or_none(getattr(results, "axle_train", None)),
+            train_names=tuple(getattr(results, "train_names", None) or compiled.train_names),
             project_json=None if project is None else json.dumps(project.data, ensure_ascii=False, sort_keys=True),
         )
 
@@ -248,6 +270,10 @@ def results_path_for(project_path, in_cwd: bool = False) -> Path:
 
 def _arr(a) -> np.ndarray:
     return np.array(a, dtype=float, copy=True)
+
+
+def _ints_or_none(a) -> np.ndarray | None:
+    return None if a is None else np.array(a, dtype=np.int64, copy=True)
 
 
 def _solver_version() -> str:
@@ -323,11 +349,14 @@ def _write(f, rf: ResultsFile) -> None:
     for name, value in (("lam", rf.lam), ("s", rf.wheel_s), ("member", rf.wheel_member), ("car", rf.wheel_car)):
         _put(g, name, value)
     _put(g, "labels", np.asarray(rf.wheel_labels, dtype=object))
+    _put(g, "train", np.asarray(rf.wheel_train, dtype=np.int64))
     g["lam"].attrs["unit"], g["s"].attrs["unit"] = "N", "m"
     g = f.create_group("axles")
     _put(g, "s", rf.axle_s)
     _put(g, "loads", rf.axle_loads)
     _put(g, "labels", np.asarray(rf.axle_labels, dtype=object))
+    _put(g, "train", np.asarray(rf.axle_train, dtype=np.int64))
+    _put(f, "train_names", np.asarray(rf.train_names, dtype=object))
     g = f.create_group("joints")
     _put(g, "ids", np.asarray(rf.output_joint_ids, dtype=object))
     for name in ("u", "v", "a"):
@@ -439,6 +468,10 @@ def _read(f) -> ResultsFile:
                                       num("contact_tension/time"), num("contact_tension/position"),
                                       num("contact_tension/lam"), ints("contact_tension/n_steps")))
     del ct
+    names = strs("train_names") if "train_names" in f else (SINGLE_TRAIN,)
+    lam, axle_s = num("wheels/lam"), num("axles/s")
+    wheel_train = _train_index(ints("wheels/train") if "train" in f["wheels"] else None, lam, names, "wheels/train")
+    axle_train = _train_index(ints("axles/train") if "train" in f["axles"] else None, axle_s, names, "axles/train")
     labels = strs("vehicle/labels")
     if "part" in f["vehicle"]:
         roles = tuple(DofRole(p, None if n < 0 else int(n), m or None)
@@ -453,9 +486,9 @@ def _read(f) -> ResultsFile:
         dt=float(a["dt"]), speed=float(a["speed"]),
         joint_ids=strs("ids/joints"), member_ids=strs("ids/members"),
         t=num("time/t"), t_half=num("time/t_half"),
-        lam=num("wheels/lam"), wheel_s=num("wheels/s"), wheel_member=ints("wheels/member"),
+        lam=lam, wheel_s=num("wheels/s"), wheel_member=ints("wheels/member"),
         wheel_car=ints("wheels/car"), wheel_labels=strs("wheels/labels"),
-        axle_s=num("axles/s"), axle_loads=num("axles/loads"), axle_labels=strs("axles/labels"),
+        axle_s=axle_s, axle_loads=num("axles/loads"), axle_labels=strs("axles/labels"),
         output_joint_ids=strs("joints/ids"), joint_u=num("joints/u"), joint_v=num("joints/v"),
         joint_a=num("joints/a"),
         vehicle_u=num("vehicle/u"), vehicle_v=num("vehicle/v"), vehicle_a=num("vehicle/a"),
@@ -473,7 +506,21 @@ def _read(f) -> ResultsFile:
         contact_loss=tuple(ContactLoss(int(w), *(float(v) for v in row)) for w, *row in zip(
             ints("contact_loss/wheel"), *(num(f"contact_loss/{k}") for k in LOSS_FIELDS))) if "contact_loss" in f else (),
         gap=num("wheels/gap") if "gap" in f["wheels"] else None,
+        wheel_train=wheel_train, axle_train=axle_train, train_names=names,
     )
+
+
+def _train_index(index: np.ndarray | None, history: np.ndarray, names: tuple, where: str) -> np.ndarray:
+    """A file's /wheels/train or /axles/train checked against its histories (one entry per column of
+    ``history``) and its train names; None (a file without trains): every entry 0. Raises ValueError
+    (the file is damaged) when they do not fit."""
+    n = history.shape[-1] if history.ndim else 0
+    if index is None:
+        return np.zeros(n, dtype=np.int64)
+    if index.shape != (n,) or (n and not (index.min() >= 0 and index.max() < len(names))):
+        raise ValueError(f"/{where} does not fit the file: shape {index.shape}, expected ({n},) train indices "
+                         f"from 0 to {len(names) - 1} ({len(names)} train names)")
+    return index
 
 
 #: A train DOF label as versions before roles wrote it: "car 2: bogie 1 pitch", "car 1: joint 7 uz",

@@ -12,6 +12,9 @@ of the document, through the catalogue only:
   are the ones being compiled, also in :class:`Ids`;
 * the argument name gives the document field, and the item the path inside it
   (:func:`document_field`: the catalogue's ``Field.solver`` names);
+* a kind that is an item of a list field of a row (:data:`ITEMS`: an other train of an analysis)
+  is put on that field of the row being compiled, its index giving the item and its argument name
+  the item's field (``other_trains`` → other train 2: speed);
 * the message is the fault's (a custom vehicle's structure problem names the table, row and
   field in front, as validation's do). Nothing reads the message text.
 """
@@ -35,6 +38,9 @@ ALIASES: dict[str, tuple[str, str | None]] = {
     "spectrum": ("irregularities", None), "modal": ("analyses", None), "sweep": ("analyses", "sweep"),
     "static crawl": ("analyses", "sweep"), "lowpass": ("analyses", "sweep"), "damping": ("analyses", "sweep"),
 }
+#: Solver kinds that are the items of a list field of a row → (table, that field, a list of objects):
+#: a fault's index is the item's position (0-based).
+ITEMS: dict[str, tuple[str, str]] = {"other train": ("analyses", "other_trains")}
 #: The structure's model-wide settings → the project field.
 SETTINGS = {"self-weight": "self_weight", "Rayleigh damping": "damping"}
 #: Structure kind (:data:`solver.structure.KINDS`) → its table; truss members are ``members`` rows.
@@ -82,7 +88,8 @@ class Ids:
         irregularity; the vehicle being built): faults of those kinds carry no index.
     vehicle : the custom vehicle whose structure was built (its structure's problems are put on
         its ``structure`` field, naming the table, row and field), None for the bridge.
-    cars : the vehicle id of each car of the train (a "vehicle" fault's index is its car).
+    cars : the vehicle id of each car of the trains, train by train (a "vehicle" fault's index is its
+        car); "" for a car with no vehicle row (a library train's).
     """
 
     structure: dict[str, list] = dataclass_field(default_factory=dict)
@@ -111,6 +118,19 @@ def _structure_problem(fault: Fault, ids: Ids) -> Problem:
     return Problem(spec.entity, row, key, fault.message, table, path)
 
 
+def _item_problem(fault: Fault, ids: Ids, owner: tuple) -> Problem:
+    """The problem of a fault on an item of a list field (:data:`ITEMS`), the message naming the item
+    and its field in front (as validation's do: "other train 2: speed: …")."""
+    table, key = ITEMS[fault.entity]
+    spec, row = TABLE_SPECS[table], ids.rows.get(table)
+    listing = spec.fields[key].check
+    if row is None or fault.index is None:
+        return _on(ids, owner, str(fault))
+    inner, path = document_field([listing.item.spec], fault.field, fault.item)
+    where = ((listing.noun, fault.index), *((inner,) if inner else ()))
+    return Problem(spec.entity, row, key, f"{render_path(where)}: {fault.message}", table, (*where, *path))
+
+
 def _on(ids: Ids, owner: tuple, reason: str) -> Problem:
     table, row, field = owner
     entity = TABLE_SPECS[table].entity if table in TABLE_SPECS else "project"
@@ -126,13 +146,16 @@ def problem_of(fault: Fault, ids: Ids, owner: tuple[str, str | None, str | None]
         return Problem("project", None, SETTINGS[kind], fault.message, None, (key, *path) if key else ())
     if kind in STRUCTURE_KINDS:
         return _structure_problem(fault, ids)
+    if kind in ITEMS:
+        return _item_problem(fault, ids, owner)
     table, holder = ALIASES.get(kind, (None, None))
     if table is None:
         table = next((t for t, spec in TABLE_SPECS.items() if spec.entity == kind), None)
     row = ids.rows.get(table)
     if kind == "vehicle":  # the car of a train (index), or the vehicle by its name (= its id)
         cars = ids.cars
-        row = cars[fault.index] if fault.index is not None and fault.index < len(cars) else fault.label or row
+        known = fault.index is not None and fault.index < len(cars) and cars[fault.index]  # "": a library car
+        row = cars[fault.index] if known else fault.label or row
     if table is None or row is None:
         return _on(ids, owner, str(fault) if kind else fault.message)
     kind_spec = TABLE_SPECS[table]

@@ -10,6 +10,15 @@ and V_z are assessed; default: none). :func:`sweep_cases` lists the cases, :func
 runs one, :func:`run_sweep` runs them all and returns a :class:`SweepResult` (every case, the
 envelope per train and variant, CSV export).
 
+**Traffic scenarios.** An analysis with ``other_trains`` is swept by coupled runs (the fast path
+moves one train on one track: :func:`~projects.sweep.fast.fast_possible`). ``sweep.speed_of`` says
+whose speed a case sets: "first" (the default) the analysis's own train's — the train the sweep's
+``trains`` put in its place —, the other trains keeping theirs; "all" every train's. A swept train
+runs at a constant speed (validation refuses an acceleration or a speed profile on it). The static
+reference of the DAF stays per swept train: its static crawl alone over the analysis's own track
+(:func:`static_displacements`); the other trains' static effect is in the dynamic run only, so a
+scenario's DAF is the peak of all trains' dynamic response over one train's static peak (to refine).
+
 The modules, by what they hold (each one's docstring says more):
 
 * :mod:`.cases` — :class:`Case`, :class:`CaseResult`, :class:`TrainEnvelope`, :class:`SweepResult`

@@ -130,12 +130,16 @@ def library_train(name: str):
 
 def case_project(project_json_text: str, analysis_id: str, train_id: str, speed: float | None = None,
                  setup: CaseSetup | None = None) -> Project:
-    """A fresh project from JSON with the analysis set to this train (a project train) and speed,
-    and to the ``setup``'s bridge variant and damping (None: neither changed)."""
+    """A fresh project from JSON with the analysis set to this train (a project train) and speed
+    (m/s: the first train's, or every train's with ``sweep.speed_of`` "all"), and to the ``setup``'s
+    bridge variant and damping (None: neither changed)."""
     project = Project(json.loads(project_json_text))
     row = analysis_row(project, analysis_id)
     if speed is not None:
         row["speed"] = float(speed)
+        if (row.get("sweep") or {}).get("speed_of") == "all":
+            for other in row.get("other_trains") or []:
+                other["speed"] = float(speed)
     if train_id in project.ids("trains"):
         row["train"] = train_id
     if setup is not None:
@@ -158,7 +162,7 @@ def moving_forces_only(project: Project, train_id: str) -> bool:
 def compile_case(project: Project, analysis_id: str, train_id: str):
     """The analysis compiled with this train (a project train, or a library train put in the
     place of the analysis's own train)."""
-    from ..compile import compile_analysis
+    from ..compile import compile_analysis, run_labels, run_names
 
     compiled = compile_analysis(project, analysis_id)
     if train_id in project.ids("trains") or train_id not in LIBRARY_TRAINS:
@@ -172,11 +176,15 @@ def compile_case(project: Project, analysis_id: str, train_id: str):
     except SolverError as e:
         raise ProjectError([Problem("analysis", compiled.analysis_id, "sweep", f"trains: {train_id}: {e}",
                                     "analyses")], "the sweep cannot be run") from None
-    n_axles = sum(car.n_wheels for car in train.cars if car.is_moving_force)
+    others = [o.get("train") for o in analysis_row(project, analysis_id).get("other_trains") or []]
+    names = run_names([train_id, *others])
+    analysis = dataclasses.replace(analysis, train_name=names[0], other_trains=tuple(
+        dataclasses.replace(r, name=n) for r, n in zip(analysis.other_trains, names[1:])))
+    others_cars = compiled.car_vehicle_ids[len(compiled.analysis.train.cars):]  # a library car has no vehicle row
     return dataclasses.replace(
-        compiled, analysis=analysis, train_id=train_id, wheel_labels=tuple(train.wheel_labels),
-        vehicle_dof_labels=tuple(train.dof_labels), car_vehicle_ids=(),
-        axle_labels=tuple(f"axle {k + 1}" for k in range(n_axles)))
+        compiled, analysis=analysis, train_id=train_id, train_names=names,
+        car_vehicle_ids=("",) * len(train.cars) + others_cars if others_cars else (),
+        **run_labels(names, [train, *(r.train for r in analysis.other_trains)], numbered_axles=True))
 
 
 def compile_train_case(project_json_text: str, analysis_id: str, train_id: str):

@@ -1,8 +1,9 @@
 """The fast path of a sweep: every case at once by the modal moving-force sweep.
 
 When every train of the sweep is moving forces only (the library trains ``HSLM-A…``, or project
-trains whose vehicles all have template ``moving_forces``) and the analysis's bridge is modal
-(``"bridge": {"representation": "modal", ...}``; :func:`fast_possible`),
+trains whose vehicles all have template ``moving_forces``), the analysis's bridge is modal
+(``"bridge": {"representation": "modal", ...}``) and it runs one train (no ``other_trains``: a
+traffic scenario is swept by coupled runs; :func:`fast_possible`),
 :func:`projects.sweep.run_sweep` runs every case at once with :func:`run_fast` —
 :func:`solver.sweep.moving_force_sweep` (same track, interpolation and start; the analysis's
 ``f_max`` / ``n_modes``; damping: the bridge's ``zeta`` in every mode when given, as the coupled
@@ -42,9 +43,13 @@ from .effects import annex_c_of, named_peaks, sweep_sections
 
 
 def fast_possible(project: Project, analysis_id: str, cases) -> bool:
-    """Every train moving forces only and the analysis's bridge modal (module docstring)."""
-    bridge = analysis_row(project, analysis_id).get("bridge") or {}
-    return bridge.get("representation") == "modal" and all(
+    """Every train moving forces only, the analysis's bridge modal and no ``other_trains`` (module
+    docstring). A traffic scenario runs coupled: :func:`solver.sweep.moving_force_sweep` moves one
+    train over one track at one constant speed from the analysis's start, so it has no place for a
+    second train on another track, its direction or its entry time."""
+    row = analysis_row(project, analysis_id)
+    bridge = row.get("bridge") or {}
+    return bridge.get("representation") == "modal" and not row.get("other_trains") and all(
         moving_forces_only(project, t) for t in dict.fromkeys(c.train for c in cases))
 
 
