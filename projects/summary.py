@@ -5,7 +5,8 @@
 contact force of every wheel with its time, the peak vertical bridge
 displacement (relative to the static state the run starts from) and
 acceleration with the joint's user id and, when that joint's history was
-recorded, the time; contact tension and every other warning. ``Summary.lines()``
+recorded, the time; contact tension and every other warning; the trains' names when there are
+several. ``Summary.lines()``
 is the text the ``vtsi run`` command prints; the GUI shows the same numbers.
 
 Units: values are SI (N, m, m/s², s); ``lines()`` prints kN, mm, m/s² and s.
@@ -74,6 +75,7 @@ class Summary:
     wall_time: float | None = None
     n_moving_forces: int = 0
     contact_loss: tuple[str, ...] = ()
+    trains: tuple[str, ...] = ()
 
     @property
     def valid(self) -> bool:
@@ -90,6 +92,9 @@ class Summary:
         head = f"analysis '{self.analysis_id}'" if self.analysis_id is not None else "analysis"
         out = [f"{head}: {self.n_steps} steps of Δt = {self.dt:g} s, {self.duration:.3f} s, "
                f"speed {self.speed:g} m/s ({3.6 * self.speed:.1f} km/h)"]
+        if len(self.trains) > 1:
+            out.append(f"{len(self.trains)} trains (the speed above is the first's): "
+                       + ", ".join(f"'{name}'" for name in self.trains))
         if self.wheels:
             err = self.static_error
             out.append(f"static stage: Σλ = {self.lam_sum / 1e3:.3f} kN, train weight {self.train_weight / 1e3:.3f} kN"
@@ -266,4 +271,5 @@ def summarise(compiled, results, wall_time: float | None = None) -> Summary:
         wall_time=wall_time,
         n_moving_forces=int(np.asarray(results.axle_loads).size),
         contact_loss=tuple(c.message() for c in getattr(results, "contact_loss", ())),
+        trains=tuple(getattr(source, "train_names", None) or ()),
     )

@@ -326,11 +326,102 @@ def viaduct_3d() -> dict:
     )
 
 
+# ---- 5. two trains meeting on a double-track span ----------------------------------------------------
+
+DT_SPAN = 30.0
+#: The two track centres of the double-track deck (4.5 m track spacing), y (m).
+DT_TRACK_Y = (-2.25, 2.25)
+#: Train 1 (forward on track 1) and train 2 (backward on track 2, braking): speeds km/h, train 2's
+#: deceleration m/s², and when train 1's front enters the span (s: both trains start more than two
+#: track elements off the span, beyond the reach of the rail interpolation).
+DT_SPEEDS_KMH = (200.0, 160.0)
+DT_BRAKING = -1.0
+DT_ENTRY_1 = 0.2
+
+
+def meeting_entry_time(v0: float, a: float, t_meet: float, distance: float) -> float:
+    """The entry time t_e (s) of a train starting at v0 (m/s) with acceleration a (m/s², from t = 0)
+    whose front covers ``distance`` (m) from its entry joint to the meeting point by t_meet (s):
+    D(t_meet) − D(t_e) = distance with D(t) = v0·t + a·t²/2."""
+    c = v0 * t_meet + 0.5 * a * t_meet ** 2 - distance
+    return c / v0 if a == 0 else (-v0 + math.sqrt(v0 * v0 + 2.0 * a * c)) / a
+
+
+def double_track() -> dict:
+    box = models.viaduct_box_section()
+    sdl = models.ballasted_track_sdl()
+    rail_z = sig(box["depth"] - box["z_c"] + 0.75, 4)
+    n = int(DT_SPAN)
+    deck_joints, deck_members = beam_line(n, DT_SPAN, {0: "xyzX", n: "yzX"}, material="C50/60",
+                                          section="box girder", joint_prefix="D", member_prefix="G")
+    rails, links, track_members = [], [], []
+    for t, y in enumerate(DT_TRACK_Y, start=1):
+        rails += [{"id": f"R{t}.{k}", "x": float(k), "y": y, "z": rail_z} for k in range(n + 1)]
+        links += [{"id": f"L{t}.{k}", "master": f"D{k}", "slave": f"R{t}.{k}"} for k in range(n + 1)]
+        track_members += [{"id": f"T{t}.{k}", "i": f"R{t}.{k - 1}", "j": f"R{t}.{k}", "material": "dummy",
+                           "section": "dummy"} for k in range(1, n + 1)]
+    mu = 2500.0 * box["A"] + sdl["mass"]
+    f1 = (math.pi / DT_SPAN) ** 2 * math.sqrt(37.0e9 * box["Iy"] / mu) / (2 * math.pi)
+    v1, v2 = (kmh / 3.6 for kmh in DT_SPEEDS_KMH)
+    t_meet = DT_ENTRY_1 + (DT_SPAN / 2) / v1
+    entry_2 = sig(meeting_entry_time(v2, DT_BRAKING, t_meet, DT_SPAN / 2), 6)
+    description = (
+        "Two trains meeting at midspan of a simply supported double-track span: a traffic scenario (issue 12) "
+        "with each train on its own track, its own direction, speed profile and entry time. "
+        f"DECK: the single-cell prestressed box of the viaduct example (benchmarks/models.py viaduct_box_section: "
+        f"A = {box['A']:.3g} m², Iy = {box['Iy']:.3g} m⁴, Iz = {box['Iz']:.3g} m⁴, J = {box['J']:.3g} m⁴), C50/60 "
+        f"(E = 37 GPa, G = E/2.4, 2500 kg/m³), {DT_SPAN:.0f} m span in 1 m frame members G1…G{n} (joints D0…D{n}); "
+        f"pinned + torsion at D0, roller + torsion at D{n}; superimposed dead load of the ballasted double track "
+        f"{sdl['mass'] / 1e3:.1f} t/m (benchmarks/models.py ballasted_track_sdl) as member loads that are also "
+        f"moving mass. First bending frequency (π/L)²√(EI/μ)/2π = {f1:.2f} Hz (μ = ρA + the dead load mass). "
+        "TRACKS: the two track centres y = −2.25 m (track 1) and y = +2.25 m (track 2), 4.5 m apart, at the "
+        f"rail level z = +{rail_z:.3g} m (deck top above the centroid plus 0.75 m of ballast, sleeper and rail): "
+        "rail joints R1.k and R2.k are the slaves of rigid links L1.k, L2.k from the deck joint Dk, and each "
+        "track runs on massless dummy members T1.k, T2.k between them (A = 1e-4 m², I = J = 1e-6 m⁴), listed "
+        "from x = 0 to x = 30 m. Eccentric wheel loads twist the deck; meeting trains twist it in opposite "
+        "senses. "
+        f"TRAINS: 'northbound', two ICE 3 coaches (template ice3_coach, docs/design.md §9, Goicolea 2014), "
+        f"forward on track 1 at a constant {DT_SPEEDS_KMH[0]:.0f} km/h, its front entering the span (x = 0) at "
+        f"t = {DT_ENTRY_1:g} s; 'southbound', two ICE 3 coaches, backward on track 2 (entering at x = 30 m), "
+        f"braking at {-DT_BRAKING:g} m/s² from {DT_SPEEDS_KMH[1]:.0f} km/h at t = 0, its entry time "
+        f"{entry_2:.4g} s chosen so that both fronts reach midspan (D{n // 2}) at t = {t_meet:.4g} s "
+        "(make_examples.meeting_entry_time: v₀t + at²/2 covers the 15 m from the entry joint by then). "
+        f"DAMPING: Rayleigh, ζ = 1 % (EN 1991-2 Table 6.6, prestressed concrete, L ≥ 20 m) at {sig(f1, 3):g} Hz "
+        "and 30 Hz. Δt = 2 ms; no irregularity; self-weight on."
+    )
+    trains = [{"id": name, "cars": [{"vehicle": "ICE3 coach"}, {"vehicle": "ICE3 coach", "gap": 0.0}]}
+              for name in ("northbound", "southbound")]
+    return document(
+        "Two trains meeting on a 30 m double-track span", description,
+        materials=[{"id": "C50/60", "E": 37.0e9, "G": sig(37.0e9 / 2.4), "density": 2500.0},
+                   {"id": "dummy", "E": 37.0e9, "G": sig(37.0e9 / 2.4), "density": 0.0}],
+        sections=[{"id": "box girder", "A": sig(box["A"]), "Iy": sig(box["Iy"]), "Iz": sig(box["Iz"]),
+                   "J": sig(box["J"])},
+                  {"id": "dummy", "A": 1e-4, "Iy": 1e-6, "Iz": 1e-6, "J": 1e-6}],
+        joints=deck_joints + rails, members=deck_members + track_members, rigid_links=links,
+        member_loads=[{"id": f"SDL{k}", "member": f"G{k}", "w": sig(sdl["load"]), "mass": True}
+                      for k in range(1, n + 1)],
+        self_weight=True,
+        damping={"f1": sig(f1, 3), "f2": 30.0, "zeta": 0.01},
+        tracks=[{"id": f"track {t}", "members": [m["id"] for m in track_members if m["id"].startswith(f"T{t}.")]}
+                for t in (1, 2)],
+        vehicles=[{"id": "ICE3 coach", "template": "ice3_coach", "parameters": {}}],
+        trains=trains,
+        analyses=[{"id": "meeting at midspan", "train": "northbound", "track": "track 1", "speed": sig(v1, 12),
+                   "entry_time": DT_ENTRY_1, "dt": 2e-3,
+                   "other_trains": [{"train": "southbound", "track": "track 2", "speed": sig(v2, 12),
+                                     "acceleration": DT_BRAKING, "direction": "backward", "entry_time": entry_2}],
+                   "output_joints": [f"D{n // 2}", f"R1.{n // 2}", f"R2.{n // 2}"],
+                   "output_members": [f"G{n // 2}"]}],
+    )
+
+
 EXAMPLES = {
     "paper-two-span": paper_two_span,
     "ss-beam-sprung-mass": ss_beam_sprung_mass,
     "ss-beam-moving-force": ss_beam_moving_force,
     "viaduct-3d": viaduct_3d,
+    "double-track": double_track,
 }
 
 

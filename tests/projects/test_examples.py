@@ -15,7 +15,13 @@ one exists — the check is then also made here, or its result is quoted in the 
 * ss-beam-sprung-mass: against the coupled modal ODE of tests/solver/references.py
   (``sprung_mass_modal_ode``, 8 modes, DOP853), run here: peak midspan deflection −2.4070 mm
   (example: −2.4047 mm, 0.10 %), λ 55 570 … 57 239 N on the beam;
-* viaduct-3d: the static support reactions carry the bridge's whole weight.
+* viaduct-3d: the static support reactions carry the bridge's whole weight;
+* double-track (two trains meeting at midspan, issue 12): both trains are named in the results,
+  each wheel belongs to its train, the static stage carries both trains' weight and both fronts
+  are at midspan at the meeting time the example's entry times were chosen for. It has no stored
+  numbers yet: they are to be taken from the first run of the multi-train solver, and the test
+  skips while the solver does not report ``train_names`` (the solver before issue 12 runs the first
+  train only).
 
 Stored numbers are compared with a relative tolerance of 2e-3 (regression; they move only if the
 solver's numerics or the examples change).
@@ -34,7 +40,7 @@ from solver.constants import G_ACCEL
 
 from tests.solver.references import fryba_moving_force, sprung_mass_modal_ode
 
-NAMES = ["paper-two-span", "ss-beam-moving-force", "ss-beam-sprung-mass", "viaduct-3d"]
+NAMES = ["paper-two-span", "ss-beam-moving-force", "ss-beam-sprung-mass", "viaduct-3d", "double-track"]
 RTOL = 2e-3
 
 #: Stored key numbers (first run; see the module docstring): train-induced vertical deflection
@@ -78,7 +84,7 @@ def train_uz(compiled, results, joint_id):
     return results.joint_u[:, k, 2] - results.bridge_static[j, 2]
 
 
-def test_the_four_examples_are_bundled_and_found():
+def test_the_five_examples_are_bundled_and_found():
     assert list_examples() == sorted(NAMES)
     assert example_path("viaduct-3d") == example_path("viaduct-3d.vtsi.json")
     assert example_path("viaduct-3d").is_file()
@@ -94,7 +100,7 @@ def test_the_json_is_what_the_generator_writes(name):
     json.loads(text)
 
 
-@pytest.mark.parametrize("name", NAMES)
+@pytest.mark.parametrize("name", sorted(REFERENCE))
 def test_example_runs_and_matches_its_reference_numbers(runs, name):
     project, compiled, results = runs(name)
     ref = REFERENCE[name]
@@ -175,3 +181,25 @@ def test_viaduct_static_reactions_carry_bridge_and_train(runs):
     assert total == pytest.approx(weight, rel=1e-9)
     # the eccentric track twists the deck: the rail under the wheels moves more than the deck axis
     assert train_uz(compiled, results, "R52").min() < 1.2 * train_uz(compiled, results, "D52").min()
+
+
+def test_double_track_trains_meet_at_midspan(runs):
+    """Two trains, each on its own track (module docstring): names, the wheels' trains, Σλ of the
+    static stage = both trains' weight (closed form: 4 ICE 3 coaches of 62 t), and at the meeting
+    time the front wheel of each train at the span's midspan (15 m), one on each track."""
+    from projects.examples.make_examples import DT_ENTRY_1, DT_SPAN, DT_SPEEDS_KMH
+
+    project, compiled, results = runs("double-track")
+    if not hasattr(results, "train_names"):
+        pytest.skip("needs the multi-train solver (issue 12)")
+    assert tuple(results.train_names) == compiled.train_names == ("northbound", "southbound")
+    wheel_train = np.asarray(results.wheel_train)
+    assert [int((wheel_train == k).sum()) for k in (0, 1)] == [8, 8]
+    assert results.static.train_weight == pytest.approx(4 * 62_000 * G_ACCEL, rel=1e-12)
+    assert results.static.lam_sum == pytest.approx(results.static.train_weight, rel=1e-9)
+    t_meet = DT_ENTRY_1 + (DT_SPAN / 2) / (DT_SPEEDS_KMH[0] / 3.6)
+    k = int(np.argmin(np.abs(results.t - t_meet)))
+    fronts = [results.wheel_s[k, int(np.flatnonzero(wheel_train == train)[0])] for train in (0, 1)]
+    step = DT_SPEEDS_KMH[0] / 3.6 * float(results.t[1] - results.t[0])
+    assert fronts == pytest.approx([DT_SPAN / 2] * 2, abs=step)
+    assert results.contact_tension == () and results.valid
