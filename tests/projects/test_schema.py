@@ -3,7 +3,11 @@
 Reference: the ``jsonschema`` package's Draft 2020-12 validator (not our code) must accept the
 schema as a schema, accept every bundled example and the complete sample document, and reject
 documents our validator rejects for a per-value reason (a negative modulus, an unknown field, an
-unknown template, a string where a number is due, a missing required field).
+unknown template, a string where a number is due, a missing required field; and, for the traffic
+scenarios of schema version 3, a direction word, an other train without a speed or with an unknown
+field, more than 8 other trains, a negative entry time, a speed profile by neither time nor
+position or without points, an unknown ``sweep.speed_of``). The bundled double-track example is
+among the examples accepted.
 """
 import copy
 
@@ -45,6 +49,18 @@ BROKEN = {
     "missing dt": lambda d: d["analyses"][0].pop("dt"),
     "restraint letters": lambda d: d["joints"][0].update(restraint="abc"),
     "six components": lambda d: d["springs"][0].update(k=[1.0, 2.0]),
+    # traffic scenarios (schema version 3)
+    "direction word": lambda d: d["analyses"][0].update(direction="north"),
+    "other train without a speed": lambda d: d["analyses"][0].update(other_trains=[{"train": "pair", "track": "T"}]),
+    "nine other trains": lambda d: d["analyses"][0].update(
+        other_trains=[{"train": "pair", "track": "T", "speed": 10.0}] * 9),
+    "other train unknown field": lambda d: d["analyses"][0].update(
+        other_trains=[{"train": "pair", "track": "T", "speed": 10.0, "colour": "red"}]),
+    "negative entry time": lambda d: d["analyses"][0].update(entry_time=-1.0),
+    "speed profile by distance": lambda d: d.update(speed_profiles=[{"id": "p", "by": "distance",
+                                                                     "points": [[0.0, 1.0]]}]),
+    "speed profile without points": lambda d: d.update(speed_profiles=[{"id": "p", "by": "time", "points": []}]),
+    "sweep speed_of": lambda d: d["analyses"][0].update(sweep={"speeds": [10.0], "speed_of": "every"}),
 }
 
 
