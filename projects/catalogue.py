@@ -350,6 +350,19 @@ def _sweep_constant_speeds(good, value, scope):
     return out[:MAX_ITEM_PROBLEMS]
 
 
+def _sweep_sections_on_one_track(good, value, scope):
+    """``sweep.sections`` with every train on the analysis's track: the static correction of the
+    section effects (:class:`solver.effects.RunEffects`) is of that track's influence lines."""
+    sweep, track = good.get("sweep"), good.get("track")
+    elsewhere = sorted({o.get("track") for o in value.get("other_trains") or []
+                        if isinstance(o, dict) and o.get("track") != track})
+    if sweep is None or not sweep.get("sections") or not elsewhere or track is None:
+        return []
+    return [("sweep", f"sections: the effects at sections are corrected on the analysis's track '{track}' only, "
+                      f"but other trains run on {', '.join(map(show, elsewhere))}; accepted: no sections, or every "
+                      f"other train on track '{track}'", ("sections",))]
+
+
 #: The entries of ``bridge`` that size a modal model (one of them needed with 'modal').
 MODAL_SIZES = ("n_modes", "f_max")
 
@@ -846,7 +859,7 @@ ANALYSIS = _spec("analysis", "analysis", {
                         tip="further trains of the scenario, each on its track with its own speed, direction and "
                             "start (e.g. two trains meeting on a double-track bridge)"),
     "sweep": opt(Object(f"an object {{{', '.join(SWEEP.fields)}}}", spec=SWEEP), column=False),
-}, (_speed_needs_duration, _run_timing, _speed_limits, _sweep_constant_speeds))
+}, (_speed_needs_duration, _run_timing, _speed_limits, _sweep_constant_speeds, _sweep_sections_on_one_track))
 DESIGN_LIMIT = _spec("design_limit", "design limit", {
     "id": ID_FIELD, "quantity": req(one_of(*LIMIT_QUANTITIES), header="Quantity"),
     "limit": req(Check(f"a finite number > 0, in the quantity's SI unit ({LIMIT_UNITS}, or × line speed for "

@@ -18,6 +18,9 @@ runs at a constant speed (validation refuses an acceleration or a speed profile 
 reference of the DAF stays per swept train: its static crawl alone over the analysis's own track
 (:func:`static_displacements`); the other trains' static effect is in the dynamic run only, so a
 scenario's DAF is the peak of all trains' dynamic response over one train's static peak (to refine).
+The deck is measured on the joints of every train's track (:func:`deck_joints`); ``sections`` need
+every other train on the analysis's track (validation), since their static correction
+(:class:`solver.effects.RunEffects`) uses that track's influence lines.
 
 The modules, by what they hold (each one's docstring says more):
 

@@ -195,12 +195,14 @@ def compile_train_case(project_json_text: str, analysis_id: str, train_id: str):
 
 
 def deck_joints(project: Project, compiled) -> list[int]:
-    """Bridge joint indices of the track's members and the output joints (the deck)."""
+    """Bridge joint indices of the tracks' members — the analysis's track and its other trains'
+    tracks — and the output joints (the deck)."""
     ids = list(compiled.output_joint_ids)
-    track = project.find("tracks", compiled.track_id) or {}
-    for mid in track.get("members") or []:
-        m = project.find("members", mid) or {}
-        ids += [m.get("i"), m.get("j")]
+    others = (analysis_row(project, compiled.analysis_id).get("other_trains") or [])
+    for tid in dict.fromkeys([compiled.track_id, *(o.get("track") for o in others)]):
+        for mid in (project.find("tracks", tid) or {}).get("members") or []:
+            m = project.find("members", mid) or {}
+            ids += [m.get("i"), m.get("j")]
     index = {j: k for k, j in enumerate(compiled.joint_ids)}
     return sorted({index[j] for j in ids if j in index})
 

@@ -137,6 +137,11 @@ BAD = {
     "sweep of an accelerating train": (lambda d: (d["analyses"][0].update(sweep={"speeds": [20.0], "speed_of": "all"}),
                                                   d["analyses"][0]["other_trains"][0].update(speed_profile=None)),
                                        ("analysis", "run", "sweep", ()), "other train 2 has acceleration -1.5"),
+    "sections with a train on another track": (
+        lambda d: (d["tracks"].append({"id": "T2", "members": ["M1", "M2"]}),
+                   d["analyses"][0]["other_trains"][1].update(track="T2"),
+                   d["analyses"][0].update(sweep={"speeds": [20.0], "sections": [{"member": "M2", "end": "j"}]})),
+        ("analysis", "run", "sweep", ("sections",)), "corrected on the analysis's track 'T' only"),
     "sweep speed_of": (lambda d: d["analyses"][0].update(sweep={"speeds": [20.0], "speed_of": "every"}),
                        ("analysis", "run", "sweep", ("speed_of",)), "'first' or 'all'"),
 }
@@ -259,6 +264,38 @@ def test_a_scenario_never_takes_the_single_train_fast_path():
     assert fast_possible(Project(data), row["id"], cases)
     row["other_trains"] = [{"train": row["train"], "track": row["track"], "speed": 20.0, "direction": "backward"}]
     assert problems_of(data) == [] and not fast_possible(Project(data), row["id"], cases)
+
+
+def test_the_deck_of_a_scenario_is_on_every_track():
+    """The joints a sweep measures the deck on: the members' joints of the analysis's track and of
+    its other trains' tracks (here: those of T, and of T2 = M9 from J0 to a new joint E), with the
+    output joints."""
+    from projects.sweep import deck_joints
+
+    one_track = Project(scenario())
+    data = scenario()
+    data["joints"].append({"id": "E", "x": 0.0, "y": 3.0, "z": 0.0})
+    data["members"].append({"id": "M9", "i": "J0", "j": "E", "material": "C50", "section": "box"})
+    data["tracks"].append({"id": "T2", "members": ["M9"]})
+    data["analyses"][0]["other_trains"][1]["track"] = "T2"
+    project = Project(data)
+    compiled = compile_analysis(project, "run")
+    expected = set(deck_joints(one_track, compile_analysis(one_track, "run"))) | {compiled.joint_index("E")}
+    assert set(deck_joints(project, compiled)) == expected
+
+
+def test_the_summary_names_the_trains(short_scenario):
+    from projects.results_io import ResultsFile
+    from projects.summary import summarise
+
+    project, compiled, results = short_scenario
+    for summary in (summarise(compiled, results), summarise(None, ResultsFile.from_results(compiled, results))):
+        assert "3 trains (the speed above is the first's): 'pair', 'pair (2)', 'mixed'" in summary.lines()
+    single = complete_document()
+    single["analyses"][0]["duration"] = 2 * single["analyses"][0]["dt"]
+    from projects.compile import run_to_end
+
+    assert not any("trains" in line for line in summarise(*run_to_end(Project(single), "run")).lines())
 
 
 # ---- results files --------------------------------------------------------------------------------
