@@ -34,7 +34,7 @@ from typing import Sequence
 import numpy as np
 
 from solver import Train
-from solver.analysis import default_start
+from solver.scenario import default_start
 from solver.track_chain import Chain, ChainProblem, grow, trace
 
 from .build import vehicle_of
@@ -229,7 +229,7 @@ def start_wheel_points(project: Project | ModelIndex, analysis_id=None) -> np.nd
     The analysis is ``analysis_id`` or the first one. The cars are built by the
     compiler's own template expansion (``projects.compile.vehicle_of``) and placed
     by :meth:`solver.Train.from_cars`; the front wheel stands at the analysis's
-    ``start`` or at :func:`solver.analysis.default_start`, and wheel k at
+    ``start`` or at :func:`solver.scenario.default_start`, and wheel k at
     s = start − (x_k − x_front), as in the integrator. Nothing is assembled.
     Returns an empty (0, 3) array when the analysis, its track or its train
     cannot be built (an invalid document is drawn without a train).

@@ -187,18 +187,6 @@ class Analysis:
             raise SolverError.of(faults)
 
 
-def default_start(s_joint: np.ndarray) -> float:
-    """Front-wheel start: two track elements before the first track joint (m)."""
-    return -2.0 * float(s_joint[1] - s_joint[0])
-
-
-def default_duration(
-    length: float, reach_end: float, start: float, last_wheel_x: float, speed: float, tail: float
-) -> float:
-    """Time (s) until the last wheel is beyond ``reach_end`` (≥ L), plus the tail."""
-    return (max(reach_end, length) - (start - last_wheel_x)) / speed + tail
-
-
 def time_step_warning(dt: float, f_hz: float) -> str | None:
     """A message when Δt gives fewer than MIN_STEPS_PER_PERIOD steps per period of f_hz.
 

@@ -36,7 +36,7 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 
-from .analysis import Analysis, default_duration, default_start, time_step_warning, wheel_travel_warning
+from .analysis import Analysis, time_step_warning, wheel_travel_warning
 from .contact import solve_lcp
 from .bridge import BridgeSystem, Factorised, bridge_system, effective_mass
 from .constants import G_ACCEL
@@ -44,7 +44,8 @@ from .errors import SolverError
 from .recorder import Recorder
 from .results import Results, StaticStage
 from .static import factorize_stiffness
-from .track import TrackBasis, TrackGeometry, resolve_track, track_basis
+from .scenario import Consist, RunPath, TrainRun, consist, resolve_path
+from .track import TrackBasis, TrackGeometry, TrackSet, resolve_track, track_basis
 from .vehicles import check_vehicle
 
 #: Relative constraint residual accepted for an "undeformed" start.
@@ -66,15 +67,29 @@ class Progress:
 
 
 class _Moving:
-    """Points moving along the track at s = s₀ + v·t, with their basis weights."""
+    """Points (wheels or moving-force axles) travelling with their trains: point i belongs to run
+    ``run[i]`` (its :class:`~solver.scenario.RunPath`), ``x[i]`` m behind that run's front wheel,
+    on the run's track (an index into the :class:`~solver.track.TrackSet`)."""
 
-    def __init__(self, basis: TrackBasis, s0: np.ndarray, speed: float):
-        self.basis, self.s0, self.speed = basis, s0, speed
+    def __init__(self, tracks: TrackSet, paths, run: np.ndarray, x: np.ndarray, run_track: np.ndarray):
+        self.tracks, self.paths = tracks, paths
+        self.run, self.x = np.asarray(run, dtype=int), np.asarray(x, dtype=float)
+        self.track = np.asarray(run_track, dtype=int)[self.run]
+
+    def s(self, t) -> np.ndarray:
+        """(len(t), n) track coordinates (m) of the points at times t (s)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        out = np.empty((t.size, self.x.size))
+        for r, path in enumerate(self.paths):
+            on = self.run == r
+            if on.any():
+                out[:, on] = path.positions(t, self.x[on])
+        return out
 
     def at(self, t: float):
         """(s, basis indices, basis values) at time t."""
-        s = self.s0 + self.speed * t
-        idx, val = self.basis.weights(s)
+        s = self.s(t)[0]
+        idx, val = self.tracks.weights(self.track, s)
         return s, idx, val
 
     def steps(self, n0: int, n1: int, dt: float, rho: Callable):
@@ -84,12 +99,11 @@ class _Moving:
         t_{n+½}), each with a leading axis of n1 − n0 steps.
         """
         k = np.arange(n0, n1)
-        s1 = self.s0[None, :] + self.speed * dt * (k + 1.0)[:, None]
-        sh = self.s0[None, :] + self.speed * dt * (k + 0.5)[:, None]
-        idx, val = self.basis.weights(np.concatenate([s1.ravel(), sh.ravel()]))
-        shape = (2, len(k), self.s0.size, 4)
+        s1, sh = self.s(dt * (k + 1.0)), self.s(dt * (k + 0.5))
+        idx, val = self.tracks.weights(np.tile(self.track, 2 * len(k)), np.concatenate([s1.ravel(), sh.ravel()]))
+        shape = (2, len(k), self.x.size, 4)
         idx, val = idx.reshape(shape), val.reshape(shape)
-        return rho(s1.ravel()).reshape(s1.shape), idx[0], val[0], idx[1], val[1]
+        return rho(s1), idx[0], val[0], idx[1], val[1]
 
 
 #: No wheel landed in this step (unilateral contact).
@@ -124,13 +138,14 @@ def _pair_flexibility(F: np.ndarray, i1, w1, ih, wh) -> np.ndarray:
 FLEXIBILITY_BLOCK = 128
 
 
-def _basis_flexibility(system: BridgeSystem, basis: TrackBasis, solve: Callable) -> np.ndarray:
-    """F = G A⁻¹ Gᵀ (C-ordered) for a factorised bridge matrix A, through the track rows Gt (G = H Gt).
+def _basis_flexibility(system: BridgeSystem, basis: TrackSet, solve: Callable) -> np.ndarray:
+    """F = G A⁻¹ Gᵀ (C-ordered) for a factorised bridge matrix A, through the track rows Gt (G = H Gt),
+    every track of the scenario at once (F couples them through the bridge).
 
     Solved in blocks of FLEXIBILITY_BLOCK right-hand sides, so memory stays at
     N × block rather than N × (2 × track joints).
     """
-    Gt = system.project(basis.geometry.Gt)
+    Gt = system.project(basis.Gt)
     Gt = Gt.tocsr() if sp.issparse(Gt) else Gt
     n_t = Gt.shape[0]
     Ft = np.empty((n_t, n_t))
@@ -151,11 +166,13 @@ def _wheel_rows(Gx, idx, val, n_basis) -> np.ndarray:
 
 @dataclass(frozen=True)
 class _Coupled:
-    """The analysis compiled for time stepping (built by :func:`_compile`)."""
+    """The analysis compiled for time stepping (built by :func:`_compile`): ``train`` is the
+    scenario's trains as one (:class:`~solver.scenario.Consist`), ``basis`` every track's basis."""
 
     analysis: Analysis
-    geometry: TrackGeometry
-    basis: TrackBasis
+    runs: tuple[TrainRun, ...]
+    consist: Consist
+    basis: TrackSet
     system: BridgeSystem
     Gx: object  # basis → generalised coordinates (n_basis × N)
     wheels: _Moving
@@ -163,29 +180,55 @@ class _Coupled:
     n_steps: int
     warnings: tuple[str, ...]
 
+    @property
+    def train(self):
+        return self.consist.train
+
     def rho(self, s: np.ndarray) -> np.ndarray:
-        irr = self.analysis.irregularity
-        return np.zeros_like(s) if irr is None else np.asarray(irr(s), dtype=float)
+        """Irregularity ρ (m) at the wheels: s (…, nw) track coordinates, each wheel on its run's
+        irregularity."""
+        s = np.asarray(s, dtype=float)
+        out = np.zeros_like(s)
+        for r, run in enumerate(self.runs):
+            on = self.wheels.run == r
+            if run.irregularity is not None and on.any():
+                out[..., on] = np.asarray(run.irregularity(s[..., on].ravel()), dtype=float).reshape(s[..., on].shape)
+        return out
 
     def axle_load_basis(self, t: float) -> np.ndarray:
         """Basis-space moving-force load Bᵀ Q at time t (zero-length without axles)."""
         _, ia, wa = self.axles.at(t)
-        return _scatter(ia, wa, np.asarray(self.analysis.train.force_loads, float), self.basis.n_basis)
+        return _scatter(ia, wa, np.asarray(self.train.force_loads, float), self.basis.n_basis)
 
 
 @dataclass(frozen=True)
 class Plan:
     """What a run of an analysis will do, found without building the bridge system (cheap: the
-    editors show it as the user types): the resolved track, its influence basis, the start
-    position of the train's front s₀ (m along the track), the number of steps, and the
-    warnings about the track."""
+    editors show it as the user types): every train of the scenario (``runs``, first first), the
+    resolved track of each (``geometries``), the bases of the distinct tracks (``tracks``), each
+    run's start and motion (``paths``), the number of steps and the warnings about the tracks.
+    ``geometry``, ``basis`` and ``start`` are the first train's."""
 
     analysis: Analysis
-    geometry: TrackGeometry
-    basis: TrackBasis
-    start: float
+    runs: tuple[TrainRun, ...]
+    geometries: tuple[TrackGeometry, ...]
+    run_track: np.ndarray
+    tracks: TrackSet
+    paths: tuple[RunPath, ...]
     n_steps: int
     track_warnings: tuple[str, ...]
+
+    @property
+    def geometry(self) -> TrackGeometry:
+        return self.geometries[0]
+
+    @property
+    def basis(self) -> TrackBasis:
+        return self.tracks.bases[0]
+
+    @property
+    def start(self) -> float:
+        return self.paths[0].start
 
     @property
     def duration(self) -> float:
@@ -194,54 +237,77 @@ class Plan:
 
     def warnings(self, highest_mode_hz: float | None = None) -> list[str]:
         """The track warnings, the coarse-Δt check against f_interest (or against the highest kept
-        mode (Hz) of a modal bridge when that is lower) and, for a train with wheels, the wheels'
-        travel per step against the track basis's knot spacing."""
+        mode (Hz) of a modal bridge when that is lower) and, for trains with wheels, the wheels'
+        travel per step at their top speed against the track basis's knot spacing."""
         f_check = self.analysis.f_interest
         if highest_mode_hz is not None:
             f_check = min(f_check, highest_mode_hz)
         msgs = [time_step_warning(self.analysis.dt, f_check)]
-        if self.analysis.train.n_wheels:
-            msgs.append(wheel_travel_warning(self.analysis.speed, self.analysis.dt, float(np.diff(self.basis.breaks).min())))
+        v_top = max((float(p.motion.v.max()) for r, p in zip(self.runs, self.paths) if r.train.n_wheels), default=None)
+        if v_top is not None:
+            msgs.append(wheel_travel_warning(v_top, self.analysis.dt, self.tracks.knot_spacing))
         return [*self.track_warnings, *(m for m in msgs if m)]
 
 
+def _train_extent(train) -> tuple[float, float]:
+    """(x of the front wheel or axle, distance from it to the last one), m behind the train's front."""
+    all_x = np.concatenate([np.asarray(train.wheel_x, dtype=float), np.asarray(train.force_x, dtype=float)])
+    return float(all_x.min()), float(all_x.max() - all_x.min())
+
+
 def plan(analysis: Analysis) -> Plan:
-    """Check the analysis and its cars, resolve the track and count the steps (raises SolverError
+    """Check the analysis and its cars, resolve the tracks and count the steps (raises SolverError
     or ValueError with the problem, as :func:`run` would)."""
     analysis.check()
-    train = analysis.train
-    faults = [replace(f, index=i, prefix=f"car {i + 1}: {f.heading}")
-              for i, car in enumerate(train.cars) for f in check_vehicle(car)]
+    runs = analysis.runs()
+    faults = []
+    for k, r in enumerate(runs):
+        where = "" if len(runs) == 1 else f"{r.name}: "
+        faults += [replace(f, index=i, prefix=f"{where}car {i + 1}: {f.heading}")
+                   for i, car in enumerate(r.train.cars) for f in check_vehicle(car)]
     if faults:
         raise SolverError.of(faults)
-    geo = resolve_track(analysis.structure, analysis.track)
-    basis = track_basis(geo, analysis.interpolation, analysis.knots_per_element)
-    all_x = np.concatenate([np.asarray(train.wheel_x, dtype=float), np.asarray(train.force_x, dtype=float)])
-    if all_x.size == 0:
-        raise SolverError("the train has no wheels or axles", entity="analysis", field="train")
-    start = default_start(geo.s_joint) if analysis.start is None else float(analysis.start)
+    tracks, bases, run_track, geometries = [], [], [], []
+    for r in runs:
+        if r.track not in tracks:
+            geo = resolve_track(analysis.structure, r.track)
+            tracks.append(r.track)
+            bases.append(track_basis(geo, analysis.interpolation, analysis.knots_per_element))
+        run_track.append(tracks.index(r.track))
+        geometries.append(bases[run_track[-1]].geometry)
+    track_set = TrackSet.of(bases)
+    for k, r in enumerate(runs):
+        if r.train.n_wheels + len(r.train.force_x) == 0:
+            raise SolverError("the train has no wheels or axles", entity="analysis" if k == 0 else "other train",
+                              index=None if k == 0 else k - 1, field="train")
+    paths = tuple(resolve_path(r, g.s_joint) for r, g in zip(runs, geometries))
     duration = analysis.duration
     if duration is None:
-        duration = default_duration(geo.length, basis.reach[1], start, all_x.max() - all_x.min(), analysis.speed,
-                                    analysis.tail)
-    return Plan(analysis, geo, basis, start, max(1, int(math.ceil(duration / analysis.dt - 1e-9))),
-                tuple(geo.warnings))
+        ends = []
+        for r, g, b, p in zip(runs, geometries, (bases[i] for i in run_track), paths):
+            clear_at = max(b.reach[1], g.length) if p.direction > 0 else min(b.reach[0], 0.0)
+            t_clear = p.time_to_clear(clear_at, _train_extent(r.train)[1])
+            ends.append(t_clear if math.isfinite(t_clear) else p.motion.t_last)  # a train that stops: until at rest
+        duration = max(ends) + analysis.tail
+    warnings = tuple(w for b in bases for w in b.geometry.warnings)
+    return Plan(analysis, runs, tuple(geometries), np.asarray(run_track, dtype=int), track_set, paths,
+                max(1, int(math.ceil(duration / analysis.dt - 1e-9))), warnings)
 
 
 def _compile(analysis: Analysis) -> _Coupled:
     p = plan(analysis)
     system = bridge_system(analysis.structure, analysis.representation)
-    wheel_x = np.asarray(analysis.train.wheel_x, dtype=float)
-    force_x = np.asarray(analysis.train.force_x, dtype=float)
-    x_front = np.concatenate([wheel_x, force_x]).min()
+    c = consist(p.runs)
+    front = np.array([_train_extent(r.train)[0] for r in p.runs])
     return _Coupled(
         analysis=analysis,
-        geometry=p.geometry,
-        basis=p.basis,
+        runs=p.runs,
+        consist=c,
+        basis=p.tracks,
         system=system,
-        Gx=system.project(p.basis.G),
-        wheels=_Moving(p.basis, p.start - (wheel_x - x_front), analysis.speed),
-        axles=_Moving(p.basis, p.start - (force_x - x_front), analysis.speed),
+        Gx=system.project(p.tracks.G),
+        wheels=_Moving(p.tracks, p.paths, c.wheel_run, c.wheel_x - front[c.wheel_run], p.run_track),
+        axles=_Moving(p.tracks, p.paths, c.axle_run, c.force_x - front[c.axle_run], p.run_track),
         n_steps=p.n_steps,
         warnings=tuple(p.warnings(float(system.freq_hz.max()) if system.freq_hz.size else None)),
     )
@@ -257,7 +323,7 @@ def _static_stage(model: _Coupled):
         [K_t   Lᵗᵀ ] [u_t]   [P_t                         ]
         [Lᵗ  −Lᵇ K_b⁻¹ Lᵇᵀ] [λ ] = [−ρ − Lᵇ (K_b⁻¹ P_b − u_ref)].
     """
-    analysis, system, train = model.analysis, model.system, model.analysis.train
+    analysis, system, train = model.analysis, model.system, model.train
     if system.Phi is None:
         solve_u = factorize_stiffness(analysis.structure)  # names DOFs in a mechanism message
 
@@ -296,7 +362,7 @@ def _static_stage(model: _Coupled):
 
 def _undeformed_start(model: _Coupled, x_ref: np.ndarray):
     """Zero displacements everywhere; checks that the constraints hold there."""
-    train = model.analysis.train
+    train = model.train
     x, u_t = np.zeros(model.system.n), np.zeros(train.n_dof)
     if train.n_wheels:
         s, iw, ww = model.wheels.at(0.0)
@@ -330,7 +396,7 @@ def run(analysis: Analysis) -> Generator[Progress, None, Results]:
     Raises ``SolverError`` for bad input or a run that diverges (non-finite numbers).
     """
     model = _compile(analysis)
-    asm, train, system, basis, Gx = analysis.structure, analysis.train, model.system, model.basis, model.Gx
+    asm, train, system, basis, Gx = analysis.structure, model.train, model.system, model.basis, model.Gx
     dt, h, n_steps = analysis.dt, 0.5 * analysis.dt, model.n_steps
     nd, nw, nb = train.n_dof, train.n_wheels, basis.n_basis
 
@@ -370,7 +436,7 @@ def run(analysis: Analysis) -> Generator[Progress, None, Results]:
         load_t = h * (Mt_inv @ train.P)
     hP = h * system.P
 
-    rec = Recorder(analysis, basis, system, n_steps, static_u)
+    rec = Recorder(model, n_steps, static_u)
     v, v_t = np.zeros(system.n), np.zeros(nd)
     rec.start(x, v, u_t, v_t)
     yield Progress(0, n_steps, 0.0)
@@ -424,7 +490,7 @@ def run(analysis: Analysis) -> Generator[Progress, None, Results]:
         x, v = x_new, v_new
         yield Progress(n + 1, n_steps, t1)
 
-    return rec.results(model.wheels.s0, model.axles.s0, static, model.warnings, system.freq_hz)
+    return rec.results(static, model.warnings, system.freq_hz)
 
 
 def alpha_parameters(rho_inf: float) -> tuple[float, float, float, float]:
@@ -469,7 +535,7 @@ def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, stati
     the bilateral λ ≥ 0), with a plastic impact at landing (:func:`_landing_impulse`).
     """
     analysis, system, basis, Gx = model.analysis, model.system, model.basis, model.Gx
-    train = analysis.train
+    train = model.train
     dt, n_steps = analysis.dt, model.n_steps
     nd, nw, nb = train.n_dof, train.n_wheels, basis.n_basis
     am, af, beta, gamma = alpha_parameters(analysis.rho_inf)
@@ -499,7 +565,7 @@ def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, stati
         rho0 = model.rho(s_start)
     active = np.ones(nw, dtype=bool)  # wheels in contact (unilateral: the LCP's warm start)
     all_in = True  # every wheel in contact after the last step
-    rec = Recorder(analysis, basis, system, n_steps, static_u)
+    rec = Recorder(model, n_steps, static_u)
     v, v_t = np.zeros(system.n), np.zeros(nd)
     acc, a = np.zeros(system.n), np.zeros(system.n)  # ẍₙ and the pseudo-acceleration aₙ, bridge
     acc_t, a_t = np.zeros(nd), np.zeros(nd)  # same, train
@@ -585,7 +651,7 @@ def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, stati
         x, v, acc, a = x_new, v_new, acc1, a1
         yield Progress(n + 1, n_steps, t1)
 
-    return rec.results(model.wheels.s0, model.axles.s0, static, model.warnings, system.freq_hz)
+    return rec.results(static, model.warnings, system.freq_hz)
 
 
 def _landing_impulse(landed, S_v, v_t, v_b, rho_dot, i1, w1, wd, Gx, GxT, Mt_inv_w, M_tilde, nb):

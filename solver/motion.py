@@ -138,10 +138,11 @@ class Accelerating:
         if self.v_max is not None and not (_number(self.v_max) and self.v_max > 0):
             bad("v_max", f"maximum speed (m/s) must be a finite number > 0, got {self.v_max!r}", self.v_max,
                 "a finite number > 0 (m/s), or none")
-        if not out and self.v_max is not None and self.v_max < self.v_min:
+        speeds_ok = not any(f.field in ("speed", "v_min", "v_max") for f in out)
+        if speeds_ok and self.v_max is not None and self.v_max < self.v_min:
             bad("v_max", f"maximum speed {self.v_max:g} m/s is below the minimum speed {self.v_min:g} m/s",
                 self.v_max, f"a speed ≥ {self.v_min:g} m/s")
-        if not out and not (self.v_min <= self.speed <= (math.inf if self.v_max is None else self.v_max)):
+        elif speeds_ok and not (self.v_min <= self.speed <= (math.inf if self.v_max is None else self.v_max)):
             bad("speed", f"initial speed {self.speed:g} m/s is outside the speed limits "
                          f"[{self.v_min:g}, {'∞' if self.v_max is None else f'{self.v_max:g}'}] m/s",
                 self.speed, "a speed between v_min and v_max")

@@ -15,7 +15,6 @@ import scipy.sparse as sp
 from .bridge import BridgeSystem
 from .contact import contact_losses
 from .results import ContactTension, Results, StaticStage
-from .track import TrackBasis
 
 
 #: Step buffers hold about this many numbers (8 bytes each), and at most MAX_CHUNK steps.
@@ -33,9 +32,12 @@ def _stack(parts, system: BridgeSystem):
 class Recorder:
     """Output buffers of one run (see :class:`solver.results.Results` for their meaning)."""
 
-    def __init__(self, analysis, basis: TrackBasis, system: BridgeSystem, n_steps: int, static_u: np.ndarray):
-        asm, train = analysis.structure, analysis.train
-        self.analysis, self.geometry, self.system, self.n_steps = analysis, basis.geometry, system, n_steps
+    def __init__(self, model, n_steps: int, static_u: np.ndarray):
+        """``model``: the integrator's compiled analysis (its analysis, trains as one consist, track
+        bases, bridge system and moving points)."""
+        analysis, basis, system, train = model.analysis, model.basis, model.system, model.train
+        asm = analysis.structure
+        self.model, self.analysis, self.system, self.n_steps = model, analysis, system, n_steps
         T = asm.T.tocsr()
         self.joints = np.asarray(analysis.output_joints, dtype=int)
         rows = (6 * self.joints[:, None] + np.arange(6)).ravel()
@@ -121,7 +123,7 @@ class Recorder:
         if len(self.members):
             self.member_forces[n] = self.analysis.structure.member_end_forces(self.system.to_dofs(x), self.members)
         if self.energy is not None:
-            s, train = self.system, self.analysis.train
+            s, train = self.system, self.model.train
             u_t, v_t = self.vehicle_u[n], self.vehicle_v[n]
             kin = 0.5 * v @ (s.M @ v) + 0.5 * v_t @ (train.M @ v_t)
             pot = 0.5 * x @ (s.K @ x) - s.P @ x + 0.5 * u_t @ (train.K @ u_t) - train.P @ u_t
@@ -142,16 +144,16 @@ class Recorder:
             first = self.tension.setdefault(int(i), [t_half, float(lam[i]), 0])  # time, λ, count
             first[2] += 1
 
-    def results(self, s0, s0_axles, static: StaticStage, warnings, modes_hz) -> Results:
+    def results(self, static: StaticStage, warnings, modes_hz) -> Results:
         if self._first < self.n_steps:
             self._flush(self.n_steps - self._first)
-        asm, analysis = self.analysis.structure, self.analysis
+        asm, analysis, model = self.analysis.structure, self.analysis, self.model
+        train, wheels, axles = model.train, model.wheels, model.axles
         dt, n_steps = analysis.dt, self.n_steps
         t = dt * np.arange(n_steps + 1)
-        wheel_s = s0[None, :] + analysis.speed * t[:, None]
+        wheel_s = wheels.s(t)
         contact = tuple(
-            ContactTension(wheel=i, time=r[0], position=float(s0[i] + analysis.speed * r[0]), lam=r[1],
-                           n_steps=r[2])
+            ContactTension(wheel=i, time=r[0], position=float(wheels.s(r[0])[0, i]), lam=r[1], n_steps=r[2])
             for i, r in sorted(self.tension.items())
         )
         losses = ()
@@ -166,10 +168,10 @@ class Recorder:
             t_half=t[:-1] + 0.5 * dt,
             lam=self.lam,
             wheel_s=wheel_s,
-            wheel_member=self.geometry.member_at(wheel_s),
-            wheel_car=np.asarray(analysis.train.wheel_car),
-            axle_s=s0_axles[None, :] + analysis.speed * t[:, None],
-            axle_loads=np.asarray(analysis.train.force_loads, float),
+            wheel_member=model.basis.member_at(wheels.track, wheel_s),
+            wheel_car=np.asarray(train.wheel_car),
+            axle_s=axles.s(t),
+            axle_loads=np.asarray(train.force_loads, float),
             joints=self.joints,
             joint_u=self.joint_u.reshape(n_steps + 1, no, 6),
             joint_v=self.joint_v.reshape(n_steps + 1, no, 6),
@@ -177,9 +179,9 @@ class Recorder:
             vehicle_u=self.vehicle_u,
             vehicle_v=self.vehicle_v,
             vehicle_a=self.vehicle_a,
-            vehicle_labels=tuple(analysis.train.dof_labels),
-            vehicle_roles=tuple(analysis.train.dof_roles),
-            vehicle_car=np.asarray(analysis.train.dof_car),
+            vehicle_labels=model.consist.dof_labels,
+            vehicle_roles=tuple(train.dof_roles),
+            vehicle_car=np.asarray(train.dof_car),
             envelope_u_min=self.u_min.reshape(nj, 6),
             envelope_u_max=self.u_max.reshape(nj, 6),
             envelope_a_min=self.a_min.reshape(nj, 6),
@@ -197,4 +199,7 @@ class Recorder:
             contact=analysis.contact,
             contact_loss=losses,
             gap=self.gap if self.unilateral else None,
+            train_names=model.consist.names,
+            wheel_train=model.consist.wheel_run,
+            axle_train=model.consist.axle_run,
         )

@@ -95,6 +95,10 @@ class Results:
         which a wheel was off the rail (start, end, positions, flight height, landing impact).
     gap : unilateral contact: (n_steps + 1, nw) gap wheel − (track + irregularity) at ``t``, m
         (0 in contact); None for bilateral contact.
+    train_names : the scenario's trains ("train 1" for a single train; solver.scenario).
+    wheel_train, axle_train : (nw,), (na,) the train (index into ``train_names``) of each wheel
+        and moving-force axle; ``wheel_car`` and ``vehicle_car`` number the cars of all trains
+        together, the first train's first.
     """
 
     t: np.ndarray
@@ -132,6 +136,9 @@ class Results:
     contact: str = "bilateral"
     contact_loss: tuple[ContactLoss, ...] = ()
     gap: np.ndarray | None = None
+    train_names: tuple[str, ...] = ("train 1",)
+    wheel_train: np.ndarray | None = None
+    axle_train: np.ndarray | None = None
 
     @property
     def valid(self) -> bool:

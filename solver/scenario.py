@@ -123,6 +123,14 @@ class RunPath:
         return self.motion.time_at(max(ahead, 0.0))
 
 
+def default_start(s_joint: np.ndarray, direction: int = 1) -> float:
+    """Front-wheel start (m): two track elements before the entry joint (s = 0 going forward, s = L
+    going backward), beyond the reach of the constraint interpolation, so the start is consistent."""
+    if direction > 0:
+        return -2.0 * float(s_joint[1] - s_joint[0])
+    return float(s_joint[-1]) + 2.0 * float(s_joint[-1] - s_joint[-2])
+
+
 def resolve_path(run: TrainRun, s_joint: np.ndarray) -> RunPath:
     """Start and motion of a run on a track with joint coordinates ``s_joint`` (m)."""
     length = float(s_joint[-1])
@@ -134,6 +142,47 @@ def resolve_path(run: TrainRun, s_joint: np.ndarray) -> RunPath:
         provisional = run.profile.motion(entry, d)  # a time profile: independent of the start
         start = entry - d * float(provisional.distance(run.entry_time))
     else:
-        element = float(s_joint[1] - s_joint[0]) if d > 0 else float(s_joint[-1] - s_joint[-2])
-        start = entry - d * 2.0 * element
+        start = default_start(s_joint, d)
     return RunPath(start, d, run.profile.motion(start, d))
+
+
+@dataclass(frozen=True)
+class Consist:
+    """The trains of a scenario as one train for the integrator.
+
+    ``train`` is a :class:`~solver.vehicles.Train` of every run's cars, run 0's first (block-diagonal
+    M, C, K; wheel DOFs and car indices global); with one run it is that run's train itself.
+    ``wheel_run`` / ``axle_run`` (nw,) / (na,) give each wheel's / moving-force axle's run;
+    ``wheel_x`` / ``force_x`` their distance behind their own train's front (m); ``dof_labels``
+    prefix each DOF with its train's name when there are several ("ICE3: car 1: body z").
+    """
+
+    train: object
+    names: tuple[str, ...]
+    wheel_run: np.ndarray
+    axle_run: np.ndarray
+    wheel_x: np.ndarray
+    force_x: np.ndarray
+    dof_labels: tuple[str, ...]
+
+
+def consist(runs: tuple[TrainRun, ...]) -> Consist:
+    """Stack the runs' trains (each run's cars placed behind the previous run's, 1 m apart, only to
+    keep :class:`~solver.vehicles.Train`'s order check; positions along the track come from each
+    run's own :class:`RunPath`)."""
+    names = tuple(r.name or f"train {k + 1}" for k, r in enumerate(runs))
+    trains = [r.train for r in runs]
+    if len(trains) == 1:
+        t = trains[0]
+        return Consist(t, names, np.zeros(t.n_wheels, dtype=int), np.zeros(len(t.force_x), dtype=int),
+                       np.asarray(t.wheel_x, dtype=float), np.asarray(t.force_x, dtype=float), tuple(t.dof_labels))
+    from .vehicles import Train
+
+    shift = np.concatenate([[0.0], np.cumsum([t.length + 1.0 for t in trains[:-1]])])
+    train = Train(tuple(c for t in trains for c in t.cars),
+                  np.concatenate([np.asarray(t.positions, dtype=float) + s for t, s in zip(trains, shift)]))
+    car_run = np.repeat(np.arange(len(trains)), [t.n_cars for t in trains])
+    wheel_run, axle_run = car_run[train.wheel_car], car_run[np.asarray(train.force_car, dtype=int)]
+    labels = tuple(f"{names[k]}: {lab}" for k, t in enumerate(trains) for lab in t.dof_labels)
+    return Consist(train, names, wheel_run, axle_run, np.asarray(train.wheel_x) - shift[wheel_run],
+                   np.asarray(train.force_x) - shift[axle_run], labels)

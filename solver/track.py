@@ -349,3 +349,71 @@ def track_basis(geometry: TrackGeometry, kind: str = "bspline", knots_per_elemen
     first = np.arange(len(breaks) - 1)  # span k of the base interval carries B-splines k … k+3
     coef = _power_form(breaks, lambda k, x: _cubic_basis(t, k + 3, x))
     return TrackBasis("bspline", geometry, (H @ geometry.Gt).tocsr(), (H @ geometry.Gt_r).tocsr(), H, breaks, first[:, None] + np.arange(4), coef)
+
+
+@dataclass(frozen=True)
+class TrackSet:
+    """The bases of a scenario's tracks as one basis: track k's functions are numbered
+    ``offsets[k]`` … ``offsets[k + 1] − 1``, so one coefficient vector c = G·u_b holds every track's
+    and the track flexibility G M̄⁻¹ Gᵀ couples the tracks through the bridge. With one track every
+    array is that track's own.
+
+    Attributes
+    ----------
+    bases : one :class:`TrackBasis` per distinct track, in the order the runs first use them.
+    offsets : (n_tracks + 1,) first basis function of each track.
+    G, G_r : the bases' G and G_r stacked (n_basis × n_bridge, n_basis × n_restrained).
+    Gt, H : the tracks' joint rows [w; dw/ds] stacked, and the block-diagonal map from them to
+        the basis coefficients (G = H·Gt).
+    """
+
+    bases: tuple[TrackBasis, ...]
+    offsets: np.ndarray
+    G: sp.csr_matrix
+    G_r: sp.csr_matrix
+    Gt: sp.csr_matrix
+    H: sp.csr_matrix
+
+    @classmethod
+    def of(cls, bases) -> "TrackSet":
+        bases = tuple(bases)
+        offsets = np.concatenate([[0], np.cumsum([b.n_basis for b in bases])]).astype(int)
+        if len(bases) == 1:
+            b = bases[0]
+            return cls(bases, offsets, b.G, b.G_r, b.geometry.Gt, b.H)
+        return cls(bases, offsets, sp.vstack([b.G for b in bases]).tocsr(), sp.vstack([b.G_r for b in bases]).tocsr(),
+                   sp.vstack([b.geometry.Gt for b in bases]).tocsr(), sp.block_diag([b.H for b in bases]).tocsr())
+
+    @property
+    def n_basis(self) -> int:
+        return int(self.offsets[-1])
+
+    @property
+    def knot_spacing(self) -> float:
+        """The shortest knot interval of any track (m)."""
+        return float(min(np.diff(b.breaks).min() for b in self.bases))
+
+    def weights(self, track: np.ndarray, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Basis indices (into the stacked basis) and values at points s on tracks ``track`` (per
+        point, an index into :attr:`bases`): two (len(s), 4) arrays, as :meth:`TrackBasis.weights`."""
+        if len(self.bases) == 1:
+            return self.bases[0].weights(s)
+        s = np.asarray(s, dtype=float)
+        idx, val = np.zeros((s.size, 4), dtype=int), np.zeros((s.size, 4))
+        for k, b in enumerate(self.bases):
+            on = track == k
+            if on.any():
+                i, v = b.weights(s[on])
+                idx[on], val[on] = i + self.offsets[k], v
+        return idx, val
+
+    def member_at(self, track: np.ndarray, s: np.ndarray) -> np.ndarray:
+        """Structure frame-element index under each point (``s`` (…, n) with ``track`` (n,)), −1 off
+        its track."""
+        s = np.asarray(s, dtype=float)
+        out = np.full(s.shape, -1, dtype=int)
+        for k, b in enumerate(self.bases):
+            on = np.asarray(track) == k
+            if on.any():
+                out[..., on] = b.geometry.member_at(s[..., on])
+        return out

@@ -155,7 +155,7 @@ def _wheel_s0_from_the_integrator(project):
     from solver import integrator
 
     model = integrator._compile(compile_analysis(project).analysis)
-    return np.concatenate([model.wheels.s0, model.axles.s0])
+    return np.concatenate([model.wheels.s(0.0)[0], model.axles.s(0.0)[0]])
 
 
 def test_start_wheels_by_hand_moving_forces():
