@@ -14,7 +14,9 @@ from .errors import Fault, SolverError, StructureError
 from .integrator import Progress, run, solve
 from .irregularity import Irregularity, generate_profile, psd
 from .modal import modal
+from .motion import SpeedTable
 from .results import Results
+from .scenario import TrainRun
 from .static import solve_static
 from .structure import StructureBuilder
 from .track import Track

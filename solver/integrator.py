@@ -281,17 +281,43 @@ def plan(analysis: Analysis) -> Plan:
             raise SolverError("the train has no wheels or axles", entity="analysis" if k == 0 else "other train",
                               index=None if k == 0 else k - 1, field="train")
     paths = tuple(resolve_path(r, g.s_joint) for r, g in zip(runs, geometries))
+    reaches = [bases[i].reach for i in run_track]
+    t_clear = [p.time_to_clear(max(re[1], g.length) if p.direction > 0 else min(re[0], 0.0), _train_extent(r.train)[1])
+               for r, g, re, p in zip(runs, geometries, reaches, paths)]
     duration = analysis.duration
-    if duration is None:
-        ends = []
-        for r, g, b, p in zip(runs, geometries, (bases[i] for i in run_track), paths):
-            clear_at = max(b.reach[1], g.length) if p.direction > 0 else min(b.reach[0], 0.0)
-            t_clear = p.time_to_clear(clear_at, _train_extent(r.train)[1])
-            ends.append(t_clear if math.isfinite(t_clear) else p.motion.t_last)  # a train that stops: until at rest
-        duration = max(ends) + analysis.tail
-    warnings = tuple(w for b in bases for w in b.geometry.warnings)
-    return Plan(analysis, runs, tuple(geometries), np.asarray(run_track, dtype=int), track_set, paths,
-                max(1, int(math.ceil(duration / analysis.dt - 1e-9))), warnings)
+    if duration is None:  # until every train has left the tracks' reach, or has stopped
+        duration = max(t if math.isfinite(t) else p.motion.t_last for t, p in zip(t_clear, paths)) + analysis.tail
+    warnings = [w for b in bases for w in b.geometry.warnings]
+    for r, re, p, t in zip(runs, reaches, paths, t_clear):
+        where = "the train" if len(runs) == 1 else r.name
+        t_in = p.motion.time_at(max(p.direction * ((re[0] if p.direction > 0 else re[1]) - p.start), 0.0))
+        if t == 0.0:
+            warnings.append(f"{where} starts beyond the end of its track in its direction of travel (front wheel "
+                            f"at s = {p.start:.4g} m) and never loads the bridge; check its start and direction")
+        elif t_in >= duration:
+            warnings.append(f"{where} does not reach the bridge within the duration {duration:.4g} s "
+                            f"(front wheel at s = {p.start:.4g} m); give a later duration or a closer start")
+    n_steps = max(1, int(math.ceil(duration / analysis.dt - 1e-9)))
+    warnings += _overlaps(runs, run_track, paths, analysis.dt * np.arange(n_steps + 1))
+    return Plan(analysis, runs, tuple(geometries), np.asarray(run_track, dtype=int), track_set, paths, n_steps,
+                tuple(warnings))
+
+
+def _overlaps(runs, run_track, paths, t: np.ndarray) -> list[str]:
+    """A warning per pair of trains on one track whose extents (front wheel to last wheel or axle)
+    overlap at some step time t (s): the model lets them pass through each other."""
+    out = []
+    ext = [_train_extent(r.train) for r in runs]
+    spans = [np.sort(p.positions(t, np.array([0.0, e[1]])), axis=1) for p, e in zip(paths, ext)]
+    for i in range(len(runs)):
+        for j in range(i + 1, len(runs)):
+            if run_track[i] != run_track[j]:
+                continue
+            hit = np.flatnonzero((spans[i][:, 0] <= spans[j][:, 1]) & (spans[j][:, 0] <= spans[i][:, 1]))
+            if hit.size:
+                out.append(f"{runs[i].name} and {runs[j].name} overlap on the same track from t = {t[hit[0]]:.4g} s "
+                           "(the model lets trains pass through each other); change a start, entry time or speed")
+    return out
 
 
 def _compile(analysis: Analysis) -> _Coupled:

@@ -271,3 +271,35 @@ def test_trains_with_wheels_on_two_tracks_share_the_static_stage():
     assert res.static.lam == pytest.approx([5000.0 * g, 8000.0 * g], rel=1e-9)
     assert list(res.wheel_train) == [0, 1]
     assert np.abs(res.joint_v).max() < 1e-9
+
+
+def test_a_train_that_never_loads_the_bridge_is_warned():
+    """A start beyond the track's far end in the direction of travel, or a duration that ends before
+    the train arrives, gives a warning naming the train (a zero response is otherwise silent)."""
+    asm, _, members = ss_beam(n=10)
+    train = one_wheel(moving_forces([1e4], [0.0]))
+    beyond = plan(Analysis(asm, train, Track(tuple(members)), speed=10.0, start=SPAN + 20.0, dt=1e-3))
+    assert any("never loads the bridge" in w for w in beyond.warnings())
+    late = plan(Analysis(asm, train, Track(tuple(members)), speed=10.0, start=-100.0, duration=2.0, dt=1e-3))
+    assert any("does not reach the bridge within the duration" in w for w in late.warnings())
+    normal = plan(Analysis(asm, train, Track(tuple(members)), speed=10.0, dt=1e-3))
+    assert not any("bridge" in w for w in normal.warnings())
+
+
+def test_trains_overlapping_on_one_track_are_warned():
+    """Two trains on one track whose extents overlap at some step (a faster train catching up, or
+    two trains meeting head-on on a single track) are warned, with the time it starts; a train
+    following at a safe distance is not."""
+    asm, _, members = ss_beam(n=10)
+    track = Track(tuple(members))
+    train = Train([AXLES], [0.0])  # 9 m from the first to the last axle
+
+    def warnings(**other):
+        an = Analysis(asm, train, track, speed=20.0, dt=1e-3, other_trains=(TrainRun(train, track, **other),))
+        return [w for w in plan(an).warnings() if "overlap" in w]
+
+    assert warnings(speed=20.0, entry_time=1.0) == []
+    head_on = warnings(speed=20.0, direction=-1)
+    assert len(head_on) == 1 and "train 1 and train 2" in head_on[0]
+    catching_up = warnings(speed=40.0, entry_time=1.0)  # at t = 1 s 6 m behind the last axle, closing at 20 m/s
+    assert len(catching_up) == 1
