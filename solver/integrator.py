@@ -206,7 +206,8 @@ class Plan:
     """What a run of an analysis will do, found without building the bridge system (cheap: the
     editors show it as the user types): every train of the scenario (``runs``, first first), the
     resolved track of each (``geometries``), the bases of the distinct tracks (``tracks``), each
-    run's start and motion (``paths``), the number of steps and the warnings about the tracks.
+    run's start and motion (``paths``), the number of steps, the warnings about the tracks and
+    trains, and the run's size (:class:`RunSize`: steps and memory of its results).
     ``geometry``, ``basis`` and ``start`` are the first train's."""
 
     analysis: Analysis
@@ -217,6 +218,7 @@ class Plan:
     paths: tuple[RunPath, ...]
     n_steps: int
     track_warnings: tuple[str, ...]
+    size: "RunSize"
 
     @property
     def geometry(self) -> TrackGeometry:
@@ -247,6 +249,79 @@ class Plan:
         if v_top is not None:
             msgs.append(wheel_travel_warning(v_top, self.analysis.dt, self.tracks.knot_spacing))
         return [*self.track_warnings, *(m for m in msgs if m)]
+
+
+#: Steps a run may have; above it is refused before anything is allocated (5·10⁷ steps keep
+#: gigabytes of histories of even a small model and take hours).
+MAX_STEPS = 50_000_000
+#: Memory (bytes) a run's results may need; above it is refused before anything is allocated.
+MAX_RESULT_BYTES = 16 * 2**30
+#: Above either of these a run is large: the GUI asks before starting it, the CLI prints its size.
+LARGE_STEPS = 1_000_000
+LARGE_RESULT_BYTES = 2 * 2**30
+#: A train starting farther than this (m) before its track is warned (the run spends its time
+#: on the approach).
+APPROACH_WARNING = 1000.0
+
+
+@dataclass(frozen=True)
+class RunSize:
+    """Steps of a run and the memory its results need (bytes: histories, envelopes, the track
+    flexibility; the bridge's factorisation is not counted)."""
+
+    n_steps: int
+    result_bytes: int
+
+    @property
+    def large(self) -> bool:
+        return self.n_steps > LARGE_STEPS or self.result_bytes > LARGE_RESULT_BYTES
+
+    def text(self) -> str:
+        """"1 234 567 steps, about 2.1 GB of results"."""
+        return f"{self.n_steps:,} steps, about {_bytes_text(self.result_bytes)} of results".replace(",", " ")
+
+    def refuse_if_too_big(self, analysis: Analysis, duration: float, paths) -> None:
+        """Raise SolverError (field duration, or speed when the default duration is that long, or dt)
+        when the run exceeds MAX_STEPS or MAX_RESULT_BYTES, saying what to change."""
+        if self.n_steps <= MAX_STEPS and self.result_bytes <= MAX_RESULT_BYTES:
+            return
+        what = (f"{self.n_steps:.3g} steps (more than the {MAX_STEPS:.0e} accepted)" if self.n_steps > MAX_STEPS
+                else f"about {_bytes_text(self.result_bytes)} of results (more than the "
+                     f"{_bytes_text(MAX_RESULT_BYTES)} accepted)")
+        if analysis.duration is not None:
+            field, why = "duration", (f"duration {duration:.4g} s at Δt = {analysis.dt:g} s; use a shorter duration "
+                                      "or a larger Δt")
+        else:
+            v_top = max(float(p.motion.v.max()) for p in paths)
+            field, why = "speed", (f"the trains take {duration:.4g} s to cross at up to {v_top:.4g} m/s, with "
+                                   f"Δt = {analysis.dt:g} s; use a higher speed, a duration, or a larger Δt")
+        if self.n_steps <= MAX_STEPS:
+            why += ", fewer output joints or members"
+        raise SolverError(f"the run would need {what}: {why}", entity="analysis", field=field,
+                          value=getattr(analysis, field), accepted=f"at most {MAX_STEPS:.0e} steps and "
+                                                                    f"{_bytes_text(MAX_RESULT_BYTES)} of results")
+
+
+def _bytes_text(n: float) -> str:
+    for unit in ("B", "KB", "MB", "GB"):
+        if n < 1000.0:
+            return f"{n:.3g} {unit}"
+        n /= 1000.0
+    return f"{n:.3g} TB"
+
+
+def _result_bytes(analysis: Analysis, runs, n_steps: int, n_basis: int) -> int:
+    """Bytes the recorder and the results of a run keep (float64 and int64 per step: joint u, v, a
+    of the output joints, train DOFs u, v, a, λ, wheel and axle positions and members, support
+    reactions, output member forces, energy, the unilateral records), plus F (n_basis²)."""
+    asm = analysis.structure
+    nd = sum(r.train.n_dof for r in runs)
+    nw = sum(r.train.n_wheels for r in runs)
+    na = sum(len(r.train.force_x) for r in runs)
+    per_step = (18 * len(analysis.output_joints) + 3 * nd + 3 * nw + na + len(asm.restrained_dofs)
+                + 12 * len(analysis.output_members) + (2 if analysis.record_energy else 0)
+                + (3 * nw if analysis.contact == "unilateral" else 0))
+    return int(8 * (per_step * (n_steps + 1) + n_basis * n_basis))
 
 
 def _train_extent(train) -> tuple[float, float]:
@@ -297,10 +372,19 @@ def plan(analysis: Analysis) -> Plan:
         elif t_in >= duration:
             warnings.append(f"{where} does not reach the bridge within the duration {duration:.4g} s "
                             f"(front wheel at s = {p.start:.4g} m); give a later duration or a closer start")
-    n_steps = max(1, int(math.ceil(duration / analysis.dt - 1e-9)))
+    n_steps = max(1, int(math.ceil(min(duration / analysis.dt, 1e18) - 1e-9)))
+    size = RunSize(n_steps, _result_bytes(analysis, runs, n_steps, track_set.n_basis))
+    size.refuse_if_too_big(analysis, duration, paths)
+    for r, re, p in zip(runs, reaches, paths):
+        before = p.direction * ((re[0] if p.direction > 0 else re[1]) - p.start)
+        if before > APPROACH_WARNING:
+            where = "the train" if len(runs) == 1 else r.name
+            warnings.append(f"{where} starts {before:.4g} m before its track: the first "
+                            f"{p.motion.time_at(before):.4g} s of the run pass before it arrives; start it closer "
+                            "(by default it starts two track elements before the bridge)")
     warnings += _overlaps(runs, run_track, paths, analysis.dt * np.arange(n_steps + 1))
     return Plan(analysis, runs, tuple(geometries), np.asarray(run_track, dtype=int), track_set, paths, n_steps,
-                tuple(warnings))
+                tuple(warnings), size)
 
 
 def _overlaps(runs, run_track, paths, t: np.ndarray) -> list[str]:

@@ -303,3 +303,52 @@ def test_trains_overlapping_on_one_track_are_warned():
     assert len(head_on) == 1 and "train 1 and train 2" in head_on[0]
     catching_up = warnings(speed=40.0, entry_time=1.0)  # at t = 1 s 6 m behind the last axle, closing at 20 m/s
     assert len(catching_up) == 1
+
+
+# ---- runs checked for their size before anything is allocated (issue 14 item 3) -------------------
+
+def test_a_crawling_train_is_refused_before_allocating():
+    """Speed 10⁻⁶ m/s over a 25 m beam: the default duration (≈ 3·10⁷ s) at Δt = 1 ms is ≈ 3·10¹⁰
+    steps; the plan refuses it on the field "speed" with what to change, without allocating (a
+    step-sized array of that run would be 240 GB)."""
+    asm, _, members = ss_beam(n=10)
+    train = one_wheel(moving_forces([1e4], [0.0]))
+    with pytest.raises(SolverError) as err:
+        plan(Analysis(asm, train, Track(tuple(members)), speed=1e-6, dt=1e-3))
+    (fault,) = err.value.faults
+    assert fault.field == "speed" and "use a higher speed" in fault.message
+    with pytest.raises(SolverError) as err:
+        plan(Analysis(asm, train, Track(tuple(members)), speed=10.0, dt=1e-6, duration=1e3))
+    assert err.value.faults[0].field == "duration"
+
+
+def test_run_size_counts_the_histories_kept():
+    """RunSize.result_bytes = 8 bytes × (steps + 1) × the numbers kept per step, + F: for 40 output
+    joints (18 numbers each: u, v, a × 6), one moving-force axle (its position) and the beam's 4
+    restrained DOF reactions over 10⁶ + 1 steps that is ≈ 8·(720 + 1 + 4)·10⁶ B = 5.8 GB: large
+    (the GUI asks), and above MAX_RESULT_BYTES once the output joints are 120."""
+    from solver.integrator import MAX_RESULT_BYTES
+
+    asm, joints, members = ss_beam(n=40)
+    train = one_wheel(moving_forces([1e4], [0.0]))
+    an = Analysis(asm, train, Track(tuple(members)), speed=10.0, dt=1e-4, duration=100.0,
+                  output_joints=tuple(joints[:40]))
+    size = plan(an).size
+    n_basis = plan(an).tracks.n_basis
+    per_step = 18 * 40 + 1 + len(asm.restrained_dofs)
+    assert size.n_steps == 1_000_000
+    assert size.result_bytes == 8 * (per_step * (size.n_steps + 1) + n_basis**2)
+    assert size.large and "1 000 000 steps" in size.text()
+    big = Analysis(asm, train, Track(tuple(members)), speed=10.0, dt=1e-4, duration=100.0 * 3 * MAX_RESULT_BYTES /
+                   size.result_bytes, output_joints=tuple(joints[:40]))
+    with pytest.raises(SolverError, match="of results"):
+        plan(big)
+
+
+def test_a_start_far_before_the_bridge_is_warned():
+    """A train starting 100 km before the bridge at 50 m/s spends 2 000 s on the approach: warned."""
+    asm, _, members = ss_beam(n=10)
+    p = plan(Analysis(asm, one_wheel(moving_forces([1e4], [0.0])), Track(tuple(members)), speed=50.0,
+                      start=-1e5, dt=1e-2))
+    (w,) = [w for w in p.warnings() if "before its track" in w]
+    assert "1e+05 m" in w and "2000 s" in w
