@@ -16,12 +16,11 @@ one exists — the check is then also made here, or its result is quoted in the 
   (``sprung_mass_modal_ode``, 8 modes, DOP853), run here: peak midspan deflection −2.4070 mm
   (example: −2.4047 mm, 0.10 %), λ 55 570 … 57 239 N on the beam;
 * viaduct-3d: the static support reactions carry the bridge's whole weight;
-* double-track (two trains meeting at midspan, issue 12): both trains are named in the results,
-  each wheel belongs to its train, the static stage carries both trains' weight and both fronts
-  are at midspan at the meeting time the example's entry times were chosen for. It has no stored
-  numbers yet: they are to be taken from the first run of the multi-train solver, and the test
-  skips while the solver does not report ``train_names`` (the solver before issue 12 runs the first
-  train only).
+* double-track (two trains meeting at midspan, issue 12): the dead-load sag at midspan D15 is the
+  simply supported span's 5·w·L⁴/(384·EI); both trains are named in the results, each wheel
+  belongs to its train, the static stage carries both trains' weight (4 ICE 3 coaches) and both
+  fronts are at midspan (one on each track) at the meeting time the example's entry times were
+  chosen for.
 
 Stored numbers are compared with a relative tolerance of 2e-3 (regression; they move only if the
 solver's numerics or the examples change).
@@ -61,6 +60,11 @@ REFERENCE = {
                        uz_min={"D16": -0.000827688, "D52": -0.001229693, "R52": -0.001523117},
                        uz_max={"D52": 0.0003933928}, lam=(126550.5, 168890.5), static_uz={"D52": -0.01038648},
                        warnings=0),
+    # both trains together (the multi-train solver of issue 12; first run, 0.5 s wall time)
+    "double-track": dict(steps=1186, train_weight=4 * 62_000 * G_ACCEL,
+                         uz_min={"D15": -0.001432579, "R1.15": -0.001439054, "R2.15": -0.001431416},
+                         uz_max={"D15": 7.028941e-05}, lam=(150108.5, 152914.9), static_uz={"D15": -0.008691686},
+                         warnings=0),
 }
 
 
@@ -100,7 +104,7 @@ def test_the_json_is_what_the_generator_writes(name):
     json.loads(text)
 
 
-@pytest.mark.parametrize("name", sorted(REFERENCE))
+@pytest.mark.parametrize("name", NAMES)
 def test_example_runs_and_matches_its_reference_numbers(runs, name):
     project, compiled, results = runs(name)
     ref = REFERENCE[name]
@@ -183,6 +187,16 @@ def test_viaduct_static_reactions_carry_bridge_and_train(runs):
     assert train_uz(compiled, results, "R52").min() < 1.2 * train_uz(compiled, results, "D52").min()
 
 
+def test_double_track_dead_load_sag_is_the_simply_supported_closed_form(runs):
+    """Midspan of a simply supported span under uniform load w: 5·w·L⁴/(384·EI) (the rail lines are
+    massless, so w is the box's self-weight and the superimposed dead load)."""
+    project, compiled, results = runs("double-track")
+    mat, sec = project.find("materials", "C50/60"), project.find("sections", "box girder")
+    w = mat["density"] * sec["A"] * G_ACCEL + project.find("member_loads", "SDL1")["w"]
+    expected = -5 * w * 30.0**4 / (384 * mat["E"] * sec["Iy"])
+    assert results.bridge_static[compiled.joint_index("D15"), 2] == pytest.approx(expected, rel=1e-3)
+
+
 def test_double_track_trains_meet_at_midspan(runs):
     """Two trains, each on its own track (module docstring): names, the wheels' trains, Σλ of the
     static stage = both trains' weight (closed form: 4 ICE 3 coaches of 62 t), and at the meeting
@@ -190,8 +204,6 @@ def test_double_track_trains_meet_at_midspan(runs):
     from projects.examples.make_examples import DT_ENTRY_1, DT_SPAN, DT_SPEEDS_KMH
 
     project, compiled, results = runs("double-track")
-    if not hasattr(results, "train_names"):
-        pytest.skip("needs the multi-train solver (issue 12)")
     assert tuple(results.train_names) == compiled.train_names == ("northbound", "southbound")
     wheel_train = np.asarray(results.wheel_train)
     assert [int((wheel_train == k).sum()) for k in (0, 1)] == [8, 8]
