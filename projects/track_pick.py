@@ -22,8 +22,8 @@ Collinearity: a new end joint may be off the line of the chain by at most
 
 Also here, for drawing: :func:`track_line` (where an existing track runs),
 :func:`analysis_track_line` (where an analysis's track runs) and
-:func:`start_wheel_points` (where an analysis's train stands at t = 0, from the
-solver's own vehicle templates and default start position).
+:func:`start_wheel_points` (where an analysis's trains stand at t = 0, from the
+solver's own vehicle templates and start positions).
 """
 from __future__ import annotations
 
@@ -34,10 +34,11 @@ from typing import Sequence
 import numpy as np
 
 from solver import Train
-from solver.scenario import default_start
+from solver.scenario import RunPath, TrainRun, resolve_path
 from solver.track_chain import Chain, ChainProblem, grow, trace
 
-from .build import vehicle_of
+from .build import speed_table_of, vehicle_of
+from .catalogue import DIRECTIONS
 from .document import Project
 
 
@@ -224,50 +225,85 @@ def _line_of(index: ModelIndex, analysis: dict) -> TrackLine | None:
 
 
 def start_wheel_points(project: Project | ModelIndex, analysis_id=None) -> np.ndarray:
-    """Global xyz (n, 3, m) of the wheels and moving-force axles of an analysis's train at t = 0.
+    """Global xyz (n, 3, m) of the wheels and moving-force axles of an analysis's trains at t = 0.
 
-    The analysis is ``analysis_id`` or the first one. The cars are built by the
-    compiler's own template expansion (``projects.compile.vehicle_of``) and placed
-    by :meth:`solver.Train.from_cars`; the front wheel stands at the analysis's
-    ``start`` or at :func:`solver.scenario.default_start`, and wheel k at
-    s = start − (x_k − x_front), as in the integrator. Nothing is assembled.
-    Returns an empty (0, 3) array when the analysis, its track or its train
-    cannot be built (an invalid document is drawn without a train).
+    The analysis is ``analysis_id`` or the first one; its trains are its own and its
+    ``other_trains``, each on its track. The cars are built by the compiler's own template
+    expansion (``projects.compile.vehicle_of``) and placed by :meth:`solver.Train.from_cars`; the
+    front wheel stands where :func:`solver.scenario.resolve_path` puts it at t = 0 (the ``start``,
+    the position an ``entry_time`` gives, or two track elements before the entry joint, in the
+    train's ``direction``), and wheel k at s = s_front − d·(x_k − x_front), as in the integrator.
+    Nothing is assembled. The order is the integrator's: every train's wheels, first train first,
+    then every train's moving-force axles. Returns an empty (0, 3) array when the analysis, its
+    track or its train cannot be built (an invalid document is drawn without a train); an other
+    train that cannot be placed is left out.
     """
     none = np.zeros((0, 3))
     index = _index(project)
+    row = _analysis(index.project, analysis_id)
+    first = None if row is None else _run_points(index, row, {})
+    if first is None:
+        return none
+    built: dict = {}
+    runs = [first] + [_run_points(index, other, built) for other in row.get("other_trains") or []
+                      if isinstance(other, dict)]
+    runs = [r for r in runs if r is not None]
+    return np.concatenate([r[0] for r in runs] + [r[1] for r in runs])
+
+
+def _run_points(index: ModelIndex, run: dict, built: dict) -> tuple[np.ndarray, np.ndarray] | None:
+    """(wheels, moving-force axles) global xyz at t = 0 of one train's run — the analysis row's own
+    fields, or an ``other_trains`` item — or None when it cannot be placed. ``built``: vehicles by
+    id, shared between runs."""
     project = index.project
-    row = _analysis(project, analysis_id)
-    if row is None:
-        return none
-    train = _find(project, "trains", row.get("train"))
-    line = _line_of(index, row)
-    start = row.get("start")
-    if line is None or len(line.s_joint) < 2 or train is None or (start is not None and _number(start) is None):
-        return none
-    cars, gaps, built = [], [], {}
+    train = _find(project, "trains", run.get("train"))
+    line = _line_of(index, run)
+    if line is None or len(line.s_joint) < 2 or train is None:
+        return None
+    cars, gaps = [], []
     for k, car in enumerate(train.get("cars") or []):
         vid = car.get("vehicle") if isinstance(car, dict) else None
         if vid not in built:
             vrow = _find(project, "vehicles", vid)
-            if vrow is None:
-                return none
             try:
-                built[vid] = vehicle_of(vrow)
+                built[vid] = None if vrow is None else vehicle_of(vrow)
             except Exception:  # noqa: BLE001 - unvalidated rows: whatever a template refuses means "no train"
-                return none
+                built[vid] = None
+        if built[vid] is None:
+            return None
         cars.append(built[vid])
         if k:
             gaps.append(0.0 if car.get("gap") is None else car["gap"])
     try:
         made = Train.from_cars(cars, gap=gaps)
     except (ValueError, TypeError):
-        return none
+        return None
     x = np.concatenate([made.wheel_x, made.force_x])
-    if x.size == 0:
-        return none
-    s0 = default_start(line.s_joint) if start is None else float(start)
-    return line.at(s0 - (x - x.min()))
+    path = _path_of(project, run, line.s_joint)
+    if x.size == 0 or path is None:
+        return None
+    points = line.at(path.start - path.direction * (x - x.min()))
+    return points[:len(made.wheel_x)], points[len(made.wheel_x):]
+
+
+def _path_of(project: Project, run: dict, s_joint) -> RunPath | None:
+    """The :class:`solver.scenario.RunPath` of one train's run (its start and direction; the speed
+    profile counts only with an ``entry_time``), or None when its fields do not give one."""
+    word = run.get("direction", "forward")
+    direction = DIRECTIONS.get(word) if isinstance(word, str) else None
+    timed = run.get("entry_time") is not None
+    try:
+        profile = run.get("speed_profile") if timed else None
+        table = None if profile is None else speed_table_of(_find(project, "speed_profiles", profile))
+        fields = dict(speed=run.get("speed", 0.0), acceleration=run.get("acceleration", 0.0),
+                      v_min=run.get("v_min", 0.0), v_max=run.get("v_max"), speed_table=table) if timed else {}
+        scenario_run = TrainRun(None, None, direction=direction, start=run.get("start"),
+                                entry_time=run.get("entry_time"), **fields)
+        if scenario_run.faults("analysis"):
+            return None
+        return resolve_path(scenario_run, np.asarray(s_joint, dtype=float))
+    except Exception:  # noqa: BLE001 - unvalidated rows: a profile that cannot be built means "no train"
+        return None
 
 
 def _find(project: Project, table: str, rid) -> dict | None:

@@ -171,8 +171,11 @@ def test_start_wheels_by_hand_moving_forces():
     np.testing.assert_allclose(points[:, 1:], 0.0)
 
 
-@pytest.mark.parametrize("name", ["paper-two-span", "ss-beam-sprung-mass", "viaduct-3d"])
+@pytest.mark.parametrize("name", ["paper-two-span", "ss-beam-sprung-mass", "viaduct-3d", "double-track"])
 def test_start_wheels_match_the_integrator(name):
+    """Where the drawing puts the wheels at t = 0 is where the integrator has them; double-track:
+    both trains (the second backward, placed by its entry time and braking profile), its two tracks
+    parallel to x from x = 0, so a point's x is its coordinate on either track."""
     p = load_project(example_path(name))
     points = start_wheel_points(p)
     line = track_line(p, p.table("tracks")[0]["members"])
@@ -199,4 +202,18 @@ def test_start_wheels_use_the_analysis_start():
 def test_start_wheels_of_an_invalid_document_are_none(spoil):
     p = load_project(example_path("ss-beam-sprung-mass"))
     spoil(p.data)
+    assert start_wheel_points(p).shape == (0, 3)
+
+
+def test_an_other_train_that_cannot_be_placed_is_left_out():
+    """double-track: 8 wheels per train; an other train with an unknown train, or a start and an
+    entry time both, is not drawn; the first train with a direction word that is none draws nothing."""
+    p = load_project(example_path("double-track"))
+    assert start_wheel_points(p).shape == (16, 3)
+    other = p.table("analyses")[0]["other_trains"][0]
+    other["train"] = "nope"
+    assert start_wheel_points(p).shape == (8, 3)
+    other.update(train="southbound", start=40.0)
+    assert start_wheel_points(p).shape == (8, 3)
+    p.table("analyses")[0]["direction"] = "sideways"
     assert start_wheel_points(p).shape == (0, 3)
