@@ -333,3 +333,19 @@ def test_run_with_unilateral_contact_reports_the_loss_of_contact(tmp_path, capsy
     rf = load_results(tmp_path / "beam.vtsi.h5")
     loss = rf.contact_loss[0]
     assert loss.s_start == pytest.approx(4.0, abs=0.05) and 0.009 < loss.height < 0.011 and loss.impact > 0
+
+
+def test_run_and_info_name_each_train_of_a_scenario(tmp_path, capsys):
+    """The small beam with a second sprung mass running backward: ``vtsi run`` and ``vtsi info``
+    both list the two trains, and the wheels carry their train's name."""
+    p = small_project()
+    p.data["analyses"][0]["other_trains"] = [{"train": "TR1", "track": "T1", "speed": 20.0, "direction": "backward"}]
+    path = write(tmp_path, p)
+    results = tmp_path / "beam.vtsi.h5"
+    assert main(["run", str(path), "--no-progress"]) == 0
+    out = capsys.readouterr().out
+    assert "2 trains (the speed above is the first's): 'TR1', 'TR1 (2)'" in out
+    assert "TR1 (2): car 1: wheel 1" in out
+    assert main(["info", str(results)]) == 0
+    out = capsys.readouterr().out
+    assert "2 trains" in out and "'TR1 (2)'" in out
