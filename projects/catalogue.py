@@ -275,17 +275,24 @@ MAX_OTHER_TRAINS = 8
 SWEEP_SPEED_OF = ("first", "all")
 
 
+def _others(analysis: dict) -> list[dict]:
+    """The objects among an analysis's ``other_trains`` (whatever the rest of it holds: rules see
+    the raw analysis)."""
+    others = analysis.get("other_trains")
+    return [o for o in others if isinstance(o, dict)] if isinstance(others, list) else []
+
+
 def _standing(run: dict) -> bool:
     """A train (the analysis's fields, or an ``other_trains`` item) that never moves: speed 0, no
     acceleration > 0 and no speed profile."""
-    return run.get("speed") == 0 and (run.get("acceleration") or 0) <= 0 and run.get("speed_profile") is None
+    return (run.get("speed") == 0 and (finite_number(run.get("acceleration", 0.0)) or 0.0) <= 0
+            and run.get("speed_profile") is None)
 
 
 def _speed_needs_duration(good, value, scope):
     """Speed 0 needs a duration only when every train of the analysis stands (none ever moves)."""
-    others = value.get("other_trains") if isinstance(value.get("other_trains"), list) else []
-    if (good.get("speed") == 0 and _standing(value) and value.get("duration") is None
-            and all(isinstance(o, dict) and _standing(o) for o in others)):
+    others = _others(value)
+    if good.get("speed") == 0 and _standing(value) and value.get("duration") is None and all(map(_standing, others)):
         every = " and so does every other train" if others else ""
         return [("speed", f"0 m/s (a standing train{every}) needs a duration; accepted: a duration > 0 s, or "
                           "speed > 0")]
@@ -333,9 +340,9 @@ def _sweep_constant_speeds(good, value, scope):
     if sweep is None:
         return []
     runs = [("the analysis's train", value)]
-    if sweep.get("speed_of", SWEEP_SPEED_OF[0]) == "all":
-        runs += [(f"other train {k + 1}", o) for k, o in enumerate(value.get("other_trains") or [])
-                 if isinstance(o, dict)]
+    others = value.get("other_trains")
+    if sweep.get("speed_of", SWEEP_SPEED_OF[0]) == "all" and isinstance(others, list):
+        runs += [(f"other train {k + 1}", o) for k, o in enumerate(others) if isinstance(o, dict)]
     out = []
     for who, run in runs:
         what = []
@@ -354,12 +361,11 @@ def _sweep_sections_on_one_track(good, value, scope):
     """``sweep.sections`` with every train on the analysis's track: the static correction of the
     section effects (:class:`solver.effects.RunEffects`) is of that track's influence lines."""
     sweep, track = good.get("sweep"), good.get("track")
-    elsewhere = sorted({o.get("track") for o in value.get("other_trains") or []
-                        if isinstance(o, dict) and o.get("track") != track})
+    elsewhere = list(dict.fromkeys(show(o.get("track")) for o in _others(value) if o.get("track") != track))
     if sweep is None or not sweep.get("sections") or not elsewhere or track is None:
         return []
     return [("sweep", f"sections: the effects at sections are corrected on the analysis's track '{track}' only, "
-                      f"but other trains run on {', '.join(map(show, elsewhere))}; accepted: no sections, or every "
+                      f"but other trains run on {', '.join(elsewhere)}; accepted: no sections, or every "
                       f"other train on track '{track}'", ("sections",))]
 
 
