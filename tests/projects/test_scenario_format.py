@@ -254,6 +254,24 @@ def test_a_sweep_case_sets_the_speed_of_the_first_train_or_of_all(speed_of, expe
     assert (row["speed"], *(o["speed"] for o in row["other_trains"])) == expected
 
 
+def test_a_library_train_in_place_of_the_first_keeps_the_other_trains():
+    """A sweep's library train (HSLM-A1) replaces the first train only: the other trains keep their
+    runs, are renamed as their train ids now stand ('pair' is no longer a repeat) and keep their
+    cars' vehicle ids after the library train's cars (which have none)."""
+    from projects.sweep import compile_case
+
+    data = scenario()
+    data["analyses"][0]["sweep"] = {"speeds": [50.0], "trains": ["HSLM-A1"]}
+    compiled = compile_case(Project(data), "run", "HSLM-A1")
+    a = compiled.analysis
+    assert compiled.train_names == ("HSLM-A1", "pair", "mixed") and a.train_name == "HSLM-A1"
+    assert [r.name for r in a.other_trains] == ["pair", "mixed"]
+    assert compiled.axle_labels[0] == "HSLM-A1: axle 1"
+    assert compiled.car_vehicle_ids[:len(a.train.cars)] == ("",) * len(a.train.cars)
+    assert compiled.car_vehicle_ids[len(a.train.cars):] == tuple(
+        c["vehicle"] for t in ("pair", "mixed") for c in next(r for r in data["trains"] if r["id"] == t)["cars"])
+
+
 def test_a_scenario_never_takes_the_single_train_fast_path():
     """A modal bridge and moving-force trains would take the fast path; other trains send the
     sweep to coupled runs."""
