@@ -481,6 +481,12 @@ def _assumptions_section(compiled, result) -> Section:
         "over the peak static deck displacement of the same train crawling over the bridge.",
         "Moving-force cases have no wheel–rail contact forces, wheel unloading or car-body accelerations.",
     ]
+    if a.other_trains:
+        items.append(f"Traffic scenario: each case also runs {', '.join(repr(n) for n in compiled.train_names[1:])} "
+                     "with their own tracks, speeds, directions and entry times (the sweep sets the speed of "
+                     "the analysis's train, or of every train with speed_of 'all'); the DAF's static reference is "
+                     "the swept train's alone, the other trains' static effect is in the dynamic runs only "
+                     "(to refine).")
     return Section("Assumptions", [items])
 
 

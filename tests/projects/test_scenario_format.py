@@ -369,3 +369,18 @@ def test_a_results_file_whose_trains_do_not_fit_is_damaged(short_scenario, tmp_p
         load_results(path)
     [p] = error.value.problems
     assert p.entity == "file" and "damaged" in p.message and "/wheels/train" in p.message
+
+
+def test_a_sweep_of_the_double_track_example_runs_coupled_and_the_report_says_so():
+    """One case of the bundled scenario (the northbound train at its own speed, the southbound one
+    braking as in the analysis) runs coupled, and the report's assumptions name the other train
+    (HTML-escaped quotes) and the DAF's one-train static reference."""
+    from projects.report import assessment_report, to_html
+    from projects.sweep import run_sweep
+
+    project = load_project(example_path("double-track"))
+    result = run_sweep(project, speeds=[200 / 3.6], workers=1)
+    assert result.method == "coupled" and len(result.cases) == 1
+    page = to_html(assessment_report(project, result))
+    assert "Traffic scenario: each case also runs &#x27;southbound&#x27;" in page
+    assert "the other trains' static effect is in the dynamic runs only".replace("'", "&#x27;") in page
