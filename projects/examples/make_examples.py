@@ -5,8 +5,8 @@ Run from the repository root::
     .venv/bin/python -m projects.examples.make_examples
 
 The JSON files are committed; this script is how their numbers were made, so that they can be
-reviewed and reproduced. The paper example and the viaduct reuse the girder, ballast and
-irregularity builders of :mod:`projects.examples.models` (whose docstrings give the sources; the
+reviewed and reproduced. The paper example, the viaduct and the double-track span reuse the girder,
+ballast and irregularity builders of :mod:`projects.examples.models` (whose docstrings give the sources; the
 benchmarks time the same models). The descriptions written into the files still name
 ``benchmarks/models.py``, which imports those builders from there. SI units throughout
 (N, m, kg, s), z up.
