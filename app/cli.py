@@ -730,7 +730,21 @@ def _os_text(e: OSError) -> str:
     return f"{what}: {e.filename}" if e.filename else what
 
 
+def _unbreakable_streams() -> None:
+    """Make stdout and stderr escape what their encoding cannot show (``\\ud800``, ``\\xe9`` on an
+    ASCII terminal) instead of raising UnicodeEncodeError: every line the CLI prints — a user's id,
+    a file name, a message quoting either — goes through these two streams."""
+    for stream in (sys.stdout, sys.stderr):
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None:
+            try:
+                reconfigure(errors="backslashreplace")
+            except (ValueError, OSError):  # a stream that cannot change (closed, or not a text file)
+                pass
+
+
 def main(argv: list[str] | None = None) -> int:
+    _unbreakable_streams()
     parser = build_parser()
     try:
         args = parser.parse_args(argv)

@@ -13,6 +13,8 @@ from __future__ import annotations
 import copy
 import json
 import os
+import re
+import time
 import uuid
 from contextlib import contextmanager
 from typing import Callable, Iterator
@@ -59,6 +61,56 @@ def migrate(data: dict) -> dict:
     return data
 
 
+#: Deepest nesting of lists and objects a project file may have (a project nests 5 levels; the
+#: limit keeps every later pass — migration, validation, copies — far from Python's recursion limit).
+MAX_DEPTH = 32
+#: Longest whole number (digits) a project file may hold (Python refuses to convert more than
+#: 4 300 digits, and no project quantity needs more than a few).
+MAX_INT_DIGITS = 30
+
+
+class _LongNumber(ValueError):
+    def __init__(self, digits: int):
+        super().__init__(digits)
+        self.digits = digits
+
+    def where(self, text: str) -> str:
+        """"line L, column C" of the first run of that many digits in ``text``."""
+        m = re.search(r"\d{%d,}" % self.digits, text)
+        if m is None:
+            return "a number"
+        line = text.count("\n", 0, m.start()) + 1
+        return f"line {line}, column {m.start() - text.rfind(chr(10), 0, m.start())}"
+
+
+def _parse_int(literal: str) -> int:
+    digits = len(literal.lstrip("-"))
+    if digits > MAX_INT_DIGITS:
+        raise _LongNumber(digits)
+    return int(literal)
+
+
+def _structure_problem(data) -> str | None:
+    """The first problem of a parsed file's shape that no later pass could report as a field's
+    problem: nesting deeper than MAX_DEPTH, or a string (key or value) holding a lone surrogate
+    (text no UTF-8 file or terminal can hold). Walked iteratively (no recursion)."""
+    stack = [(data, 1, "")]
+    while stack:
+        value, depth, path = stack.pop()
+        if depth > MAX_DEPTH:
+            return f"{path or 'the file'}: nested more than {MAX_DEPTH} levels deep; accepted: at most {MAX_DEPTH}"
+        items = value.items() if isinstance(value, dict) else enumerate(value) if isinstance(value, list) else ()
+        for key, item in items:
+            where = f"{path}/{key}"
+            for text in (key, item):
+                if isinstance(text, str) and any("\ud800" <= ch <= "\udfff" for ch in text):
+                    return (f"{where}: {ascii(text)} holds a lone surrogate (not a character: no UTF-8 text can "
+                            "hold it); accepted: Unicode text")
+            if isinstance(item, (dict, list)):
+                stack.append((item, depth + 1, where))
+    return None
+
+
 def _file_error(source: str, message: str, title: str) -> ProjectError:
     return ProjectError([Problem("file", source, None, message)], title=title)
 
@@ -71,14 +123,21 @@ def loads_project(text: str, source: str = "<string>") -> Project:
     """
     title = f"{source} cannot be opened"
     try:
-        data = json.loads(text)
+        data = json.loads(text, parse_int=_parse_int)
     except json.JSONDecodeError as e:
         raise _file_error(source, f"not valid JSON: {e.msg} at line {e.lineno}, column {e.colno}", title) from None
+    except _LongNumber as e:
+        raise _file_error(source, f"{e.where(text)}: a number of {e.digits} digits; accepted: whole numbers of at most "
+                                  f"{MAX_INT_DIGITS} digits", title) from None
     except RecursionError:
-        raise _file_error(source, "not readable: the JSON is nested too deeply", title) from None
+        raise _file_error(source, f"not readable: the JSON is nested too deeply; accepted: at most {MAX_DEPTH} "
+                                  "levels", title) from None
     if not isinstance(data, dict):
         raise _file_error(source, f"the file holds {_JSON_TYPES[type(data)]}; accepted: a JSON object "
                                   f'{{"format": "{document.FORMAT}", …}}', title)
+    problem = _structure_problem(data)
+    if problem:
+        raise _file_error(source, problem, title)
     project = Project(migrate(data))
     problems = validate(project)
     if problems:
@@ -138,6 +197,7 @@ def atomic_path(path) -> Iterator[str]:
     (a power cut included). On any failure the temporary file is removed and ``path`` is
     untouched; the exception propagates."""
     directory, name = os.path.split(os.path.abspath(os.fspath(path)))
+    _remove_stale_temporaries(directory, name)
     temporary = os.path.join(directory, f".{name}.{uuid.uuid4().hex[:8]}.tmp")
     os.close(os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0), 0o666))
     try:
@@ -152,6 +212,28 @@ def atomic_path(path) -> Iterator[str]:
             pass
         raise
     _sync_directory(directory)
+
+
+#: A temporary file of :func:`atomic_path` older than this (s) is debris of a save that was killed
+#: (no save of ours takes an hour); the next save of the same file removes it.
+STALE_TEMPORARY_S = 3600.0
+
+
+def _remove_stale_temporaries(directory: str, name: str) -> None:
+    """Remove ".<name>.<8 hex>.tmp" files in ``directory`` last modified more than
+    STALE_TEMPORARY_S ago (younger ones may belong to a save still going in another process)."""
+    pattern = re.compile(r"\." + re.escape(name) + r"\.[0-9a-f]{8}\.tmp")
+    try:
+        entries = list(os.scandir(directory))
+    except OSError:
+        return
+    now = time.time()
+    for entry in entries:
+        try:
+            if pattern.fullmatch(entry.name) and entry.is_file() and now - entry.stat().st_mtime > STALE_TEMPORARY_S:
+                os.remove(entry.path)
+        except OSError:  # gone already, or not ours to remove: leave it
+            pass
 
 
 def _sync_directory(directory: str) -> None:
