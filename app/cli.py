@@ -169,8 +169,10 @@ def _invalid(path, project) -> bool:
 
 def cmd_run(args) -> int:
     path, is_example, project = _load(args.project)
-    from projects.compile import run_analysis
+    from projects.compile import compile_analysis, run_compiled, solver_problems
     from projects.errors import ProjectError
+    from solver.errors import SolverError
+    from solver.integrator import plan
     from projects.results_io import results_path_for, save_results
     from projects.summary import summarise
 
@@ -179,7 +181,15 @@ def cmd_run(args) -> int:
     out = Path(args.output) if args.output else results_path_for(path, in_cwd=is_example)
     bar = ProgressBar(tty=False if args.no_progress else None)
     bar.message("compiling and setting up …")
-    gen = run_analysis(project, args.analysis)
+    compiled = compile_analysis(project, args.analysis)
+    try:
+        size = plan(compiled.analysis).size  # a run too large is refused here, before anything is allocated
+    except SolverError as e:
+        raise ProjectError(solver_problems(e, compiled), "the run is refused; nothing was run") from None
+    if size.large:
+        bar.abandon()
+        print(f"large run: {size.text()}", flush=True)
+    gen = run_compiled(compiled)
     last = None
     try:
         while True:

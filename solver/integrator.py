@@ -278,7 +278,8 @@ class RunSize:
 
     def text(self) -> str:
         """"1 234 567 steps, about 2.1 GB of results"."""
-        return f"{self.n_steps:,} steps, about {_bytes_text(self.result_bytes)} of results".replace(",", " ")
+        steps = f"{self.n_steps:,}".replace(",", " ")
+        return f"{steps} steps, about {_bytes_text(self.result_bytes)} of results"
 
     def refuse_if_too_big(self, analysis: Analysis, duration: float, paths) -> None:
         """Raise SolverError (field duration, or speed when the default duration is that long, or dt)

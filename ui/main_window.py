@@ -68,6 +68,10 @@ class Dialogs:
             self.window, APP_NAME, f"An autosaved copy newer than the project was found ({recovery.name}): "
             "the previous session ended without saving. Open the autosaved copy?") == QMessageBox.Yes
 
+    def large_run(self, size: str) -> bool:
+        """Whether to start a large run (``size``: its steps and memory)."""
+        return QMessageBox.question(self.window, APP_NAME, f"This run is large: {size}. Start it?") == QMessageBox.Yes
+
     def open_path(self) -> str | None:
         return QFileDialog.getOpenFileName(self.window, "Open project", "", FILE_FILTER)[0] or None
 
@@ -96,6 +100,7 @@ class MainWindow(QMainWindow):
 
         self.model_view = ModelView(c)
         self.run = RunController(c, self)
+        self.run.confirm_large = lambda size: self.ask.large_run(size)
         self.results_view = ResultsView(c, self.run)
         self.editors = {"vehicles": VehicleEditor(c), "trains": TrainEditor(c),
                         "irregularities": IrregularityEditor(c), "analyses": AnalysisEditor(c)}

@@ -42,12 +42,14 @@ from pathlib import Path
 from PySide6.QtCore import QCoreApplication, QEventLoop, QObject, QRunnable, QThreadPool, QTimer, Signal, Slot
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QProgressBar, QPushButton, QWidget
 
-from projects.compile import compile_analysis, run_compiled
+from projects.compile import compile_analysis, run_compiled, solver_problems
 from projects.errors import ProjectError
 from projects.examples import is_bundled
 from projects.results_io import ResultsFile, load_results, results_path_for, save_results
 from projects.sweep import case_project, compile_case, deck_joints, with_deck_outputs
 from projects.summary import summarise
+from solver import integrator
+from solver.errors import SolverError
 
 __all__ = ["PROGRESS_INTERVAL_S", "Cancelled", "RunController", "RunStatus", "SweepCase", "WorkerController",
            "WorkerJob", "problem_lines"]
@@ -318,6 +320,10 @@ class RunController(WorkerController):
     def __init__(self, controller, parent=None):
         super().__init__(parent)
         self.controller = controller
+        #: Asked with the size text (:meth:`solver.integrator.RunSize.text`) before a large run starts
+        #: (more than ``LARGE_STEPS`` steps or ``LARGE_RESULT_BYTES`` of results); False keeps it from
+        #: starting. None: large runs start without asking (the log still says how large).
+        self.confirm_large = None
         self.current_results: ResultsFile | None = None
         self.current_case: SweepCase | None = None
         self.stale = False
@@ -382,6 +388,18 @@ class RunController(WorkerController):
         deck = deck_joints(project, compiled)
         if len(deck) <= MAX_DECK_HISTORIES:
             compiled = with_deck_outputs(compiled, deck)
+        try:
+            size = integrator.plan(compiled.analysis).size
+        except SolverError as error:  # refused before anything is allocated: too many steps or too much memory
+            problems = solver_problems(error, compiled)
+            self._say("error", "\n".join(["the run is refused; nothing was run:", *(str(p) for p in problems)]))
+            self.failed.emit("the run is refused")
+            return False
+        if size.large:
+            self._say("info", f"large run: {size.text()}")
+            if self.confirm_large is not None and not self.confirm_large(size.text()):
+                self._say("info", "the large run was not started")
+                return False
         a = compiled.analysis
         for w in compiled.warnings:
             self._say("warning", w)

@@ -196,6 +196,26 @@ def test_run_with_a_coarse_time_step_warns_but_exits_0(tmp_path, capsys):
     assert "warning: time step Δt = 0.01 s" in out
 
 
+def test_run_too_large_is_refused_and_a_large_one_prints_its_size(tmp_path, capsys, monkeypatch):
+    """Speed 10⁻⁶ m/s over the 10 m beam (≈ 10⁷ s at Δt = 2 ms, 5·10⁹ steps) is refused before
+    anything is allocated, on the analysis's speed, with what to change (exit 2, no results file);
+    a run above LARGE_STEPS prints its size first (issue 14 item 3: the limit lowered to 100 steps
+    so the run stays short)."""
+    import solver.integrator
+
+    path = write(tmp_path, small_project(speed=1e-6))
+    assert main(["run", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "analysis 'A1'" in err and "speed" in err and "use a higher speed" in err
+    no_traceback(err)
+    assert not (tmp_path / "beam.vtsi.h5").exists()
+    monkeypatch.setattr(solver.integrator, "LARGE_STEPS", 100)
+    path = write(tmp_path, small_project())
+    assert main(["run", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("large run: ") and " steps, about " in out.splitlines()[0]
+
+
 def test_run_unwritable_results_is_an_error(tmp_path, capsys):
     path = write(tmp_path, small_project())
     assert main(["run", str(path), "-o", str(tmp_path / "missing-dir" / "r.h5")]) == 2

@@ -21,12 +21,13 @@ from ui.main_window import MainWindow
 class Answers:
     """Scripted answers to the window's questions (no modal dialogs in tests)."""
 
-    def __init__(self, save_changes="cancel", recover=True, open_path=None, save_path=None):
-        self.answers = dict(save_changes=save_changes, recover=recover, open_path=open_path, save_path=save_path)
+    def __init__(self, save_changes="cancel", recover=True, open_path=None, save_path=None, large_run=True):
+        self.answers = dict(save_changes=save_changes, recover=recover, open_path=open_path, save_path=save_path,
+                            large_run=large_run)
         self.asked: list[str] = []
 
     def __getattr__(self, name):
-        if name not in ("save_changes", "recover", "open_path", "save_path"):
+        if name not in self.answers:
             raise AttributeError(name)
 
         def answer(*_):

@@ -314,3 +314,26 @@ def test_opening_another_project_never_writes_the_old_results_beside_it(qtbot, c
     run_and_wait(qtbot, run)
     c.open(tmp_path / "paper.vtsi.json")
     assert not (tmp_path / "paper.vtsi.h5").exists() and run.current_results is None
+
+
+def test_a_large_run_asks_first_and_a_refused_one_never_starts(qtbot, controller_for, make_run):
+    """Δt = 1 µs gives the sprung-mass example more than LARGE_STEPS steps (≈ 1.1 s of run):
+    the controller asks ``confirm_large`` with the size text, and a "no" keeps it from starting; a
+    crawling speed (10⁻⁶ m/s) is refused before anything is allocated, with the field to change
+    in the log (issue 14 item 3)."""
+    from solver.integrator import LARGE_STEPS
+
+    c = controller_for("ss-beam-sprung-mass")
+    c.push(SetCell("analyses", "100 km/h", "dt", 1e-6))
+    run = make_run(c)
+    asked = []
+    run.confirm_large = lambda size: asked.append(size) or False
+    assert not run.start()
+    assert not run.is_running and len(asked) == 1 and "steps" in asked[0]
+    assert int(asked[0].split(" steps")[0].replace(" ", "")) > LARGE_STEPS
+    assert "large run" in run.log.toPlainText() and "not started" in run.log.toPlainText()
+    c.push(SetCell("analyses", "100 km/h", "speed", 1e-6))
+    with qtbot.waitSignal(run.failed, timeout=5000):
+        assert not run.start()
+    log = run.log.toPlainText()
+    assert "refused" in log and "use a higher speed" in log and not run.is_running
