@@ -107,13 +107,22 @@ def _split(line: str) -> list[str]:
     return cells
 
 
+#: Largest points file imported (bytes): about 2 million lines "s, r" — far beyond a measured profile.
+MAX_POINTS_FILE_BYTES = 64_000_000
+
+
 def read_points_csv(path) -> list[list[float]]:
     """Points [[s, r], …] (m) from a two-column text file (s, r in metres; an optional header line;
     comma, semicolon or tab separated; '.' decimal; blank lines skipped).
 
-    Raises OSError if the file cannot be read and ValueError naming every bad line (up to 5).
+    Raises OSError if the file cannot be read and ValueError naming every bad line (up to 5), or the
+    file's size when it is over MAX_POINTS_FILE_BYTES (checked before reading).
     """
     name = Path(path).name
+    size = Path(path).stat().st_size
+    if size > MAX_POINTS_FILE_BYTES:
+        raise ValueError(f"{name}: the file has {size / 1e6:.4g} MB; accepted: up to {MAX_POINTS_FILE_BYTES / 1e6:g} MB "
+                         "(about 2 million points). Nothing was imported.")
     points: list[list[float]] = []
     bad: list[str] = []
     header_allowed = True

@@ -408,6 +408,10 @@ class TableModel(QAbstractTableModel):
 
 # ---- the view ----------------------------------------------------------------------------------
 
+#: Largest block of cells one paste may hold (a 100 000-point irregularity is 200 000 cells).
+MAX_PASTE_CELLS = 500_000
+
+
 def to_tsv(grid: list[list[str]]) -> str:
     return "\n".join("\t".join(row) for row in grid)
 
@@ -457,7 +461,13 @@ class TableView(QTableView):
         return text
 
     def paste_text(self, text: str) -> bool:
-        """Paste a block at the current cell (the top-left of the selection)."""
+        """Paste a block at the current cell (the top-left of the selection). A block of more than
+        MAX_PASTE_CELLS cells is refused with a message (it would add rows the user cannot check)."""
+        if text.count("\n") + text.count("\t") >= MAX_PASTE_CELLS:
+            self.table_model().controller.message.emit(
+                f"the pasted text has more than {MAX_PASTE_CELLS:,} cells; nothing was pasted (import a file or paste "
+                "it in parts)".replace(",", " "))
+            return False
         grid = from_tsv(text)
         if not grid:
             return False

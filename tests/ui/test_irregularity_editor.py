@@ -319,3 +319,15 @@ def test_the_editor_follows_the_shared_selection(paper):
     assert editor.current_id() == rid and editor.points_model.rowCount() == 3
     controller.select("irregularities", [BUMPS])
     assert editor.current_id() == BUMPS and editor.points_model.rowCount() == 601
+
+
+def test_csv_reader_refuses_a_file_over_the_size_limit_before_reading(tmp_path, monkeypatch):
+    """A points file larger than MAX_POINTS_FILE_BYTES (lowered to 100 B) is refused by its size,
+    named, without being read."""
+    import ui.irregularity_editor
+
+    monkeypatch.setattr(ui.irregularity_editor, "MAX_POINTS_FILE_BYTES", 100)
+    path = tmp_path / "big.csv"
+    path.write_text("0, 0\n" * 50, encoding="utf-8")
+    with pytest.raises(ValueError, match="big.csv: the file has 0.00025 MB"):
+        read_points_csv(path)

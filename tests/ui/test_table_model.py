@@ -252,3 +252,20 @@ def test_rows_inserted_or_removed_reset_renames_repaint_the_table(qtbot, control
     # the 'dummy' section of the track members T1 … T104, rows 105 … 208: one run of rows
     assert seen_members.take() == ([(104, 207)], 0)
     assert {c.project.table("members")[r]["section"] for r in (104, 207)} == {"tiny"}
+
+
+def test_a_huge_paste_is_refused_with_a_message_and_changes_nothing(qtbot, controller_for, monkeypatch):
+    """A clipboard block over MAX_PASTE_CELLS cells (here the limit lowered to 10) is refused before
+    it is split into cells, with a message; the document and the undo stack are unchanged."""
+    import ui.table_model
+
+    monkeypatch.setattr(ui.table_model, "MAX_PASTE_CELLS", 10)
+    c = controller_for()
+    view, model = sheet(qtbot, c, "joints")
+    got = []
+    c.message.connect(got.append)
+    before = c.project.content_hash()
+    view.setCurrentIndex(model.index(0, col("joints", "x")))
+    assert not view.paste_text("1\t2\t3\n" * 4)
+    assert c.project.content_hash() == before and c.undo_stack.count() == 0
+    assert got and "more than 10 cells" in got[-1]
