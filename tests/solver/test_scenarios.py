@@ -235,14 +235,15 @@ def test_two_trains_on_symmetric_tracks_equal_twice_one():
     assert list(both.axle_train) == [0, 0, 0, 1, 1, 1]
 
 
-def test_two_trains_meeting_are_the_superposition_of_two_single_runs():
+@pytest.mark.parametrize("scheme", ["generalized-alpha", "energy-conserving"])
+def test_two_trains_meeting_are_the_superposition_of_two_single_runs(scheme):
     """Train A forward on T1 from the default start and train B backward on T2 entering at 0.3 s, so
     that they meet on the bridge: on a linear bridge under moving forces the combined run is the
-    sum of the two single runs at every output joint and time (to round-off), and each train's
-    axle positions are its single run's."""
+    sum of the two single runs at every output joint and time (to round-off), in both schemes, and
+    each train's axle positions are its single run's."""
     asm, girder, t1, t2 = two_track_girder()
     outs = (girder[len(girder) // 4], girder[len(girder) // 2])
-    common = dict(dt=1e-3, output_joints=outs, duration=1.4)
+    common = dict(dt=1e-3, output_joints=outs, duration=1.4, scheme=scheme)
     a = dict(train=Train([AXLES], [0.0]), track=t1, speed=30.0)
     b = TrainRun(Train([AXLES], [0.0]), t2, speed=40.0, direction=-1, entry_time=0.3, name="B")
     run_a = solve(Analysis(asm, **a, **common))
@@ -255,6 +256,27 @@ def test_two_trains_meeting_are_the_superposition_of_two_single_runs():
     meet = np.argmin(np.abs(run_ab.axle_s[:, 0] - run_ab.axle_s[:, 3]))
     assert 0.0 < run_ab.axle_s[meet, 0] < SPAN  # the fronts pass each other on the bridge
     assert run_ab.train_names == ("train 1", "B")
+
+
+def test_unilateral_contact_with_two_trains_names_each_wheel():
+    """Unilateral contact with two light, stiff cars (500 kg on 10 MN/m over a 500 kg wheel) over a
+    20 mm bump at s = 8–9 m on each track, the second entering 0.3 s after the first's front left
+    its start: each wheel's tallest flight (over 1 cm) starts at its own bump, the second one
+    (0.3 − 2.5/20) s + its extra distance / v later; both trains' wheels are in the loss records."""
+    asm, girder, t1, t2 = two_track_girder(n=20)
+    bump = Irregularity.from_points([-20, 8.0, 8.5, 9.0, 60], [0, 0, 0.02, 0, 0], interpolation="linear")
+    car = sprung_mass(m_s=500.0, k=1e7, m_w=500.0)
+    v = 20.0
+    res = solve(Analysis(asm, Train([car], [0.0]), t1, speed=v, dt=5e-4, irregularity=bump, contact="unilateral",
+                         other_trains=(TrainRun(Train([car], [0.0]), t2, speed=v, entry_time=0.3,
+                                                irregularity=bump),)))
+    assert list(res.wheel_train) == [0, 1]
+    tallest = {w: max((loss for loss in res.contact_loss if loss.wheel == w), key=lambda loss: loss.height)
+               for w in (0, 1)}
+    for loss in tallest.values():
+        assert 8.0 <= loss.s_start <= 8.6 and loss.height > 0.01
+    lag = (0.3 - 2.5 / v) + (tallest[1].s_start - tallest[0].s_start) / v
+    assert tallest[1].start - tallest[0].start == pytest.approx(lag, abs=1e-9)
 
 
 def test_trains_with_wheels_on_two_tracks_share_the_static_stage():
