@@ -51,6 +51,7 @@ from solver.vehicles.roles import MOTIONS, DofRole
 
 from .errors import Problem, ProjectError
 from .fileio import atomic_path
+from .results_layout import layout_problems
 
 __all__ = ["FORMAT", "FORMAT_VERSION", "UNITS", "ContactRecord", "ResultsFile", "export_csv", "load_results",
            "save_results", "write_series_csv"]
@@ -74,6 +75,8 @@ UNITS = ("SI units: N, m, kg, s, rad; global z up. Displacements are total (dead
          "(forces the joints exert on the member; tension: end-i Fx < 0).")
 #: Arrays above this many values are stored gzip-compressed.
 _COMPRESS_ABOVE = 4096
+#: Layout problems of a damaged results file listed (the rest follow from the same damage).
+MAX_LAYOUT_PROBLEMS = 8
 
 
 @dataclass(frozen=True)
@@ -218,6 +221,19 @@ class ResultsFile:
     def version(self) -> str:
         """The vtsi (solver) version that wrote the results (= ``solver_version``)."""
         return self.solver_version
+
+    def stored_project(self):
+        """The project stored in the file (the document the run came from) as a validated
+        :class:`~projects.document.Project`, or None when the file holds none or holds text that is
+        not a valid project (a results file may come from anywhere)."""
+        if self.project_json is None:
+            return None
+        from .fileio import loads_project
+
+        try:
+            return loads_project(self.project_json, "the project stored in the results")
+        except ProjectError:
+            return None
 
     def is_stale(self, project) -> bool:
         """True when ``project`` (a :class:`~projects.document.Project`) is not the one these results came
@@ -409,6 +425,10 @@ def load_results(path) -> ResultsFile:
             if version > FORMAT_VERSION:
                 raise _not_results(path, f"was written by a newer version (results format {version}; this "
                                          f"version reads up to {FORMAT_VERSION})")
+            problems = layout_problems(f, path.stat().st_size)
+            if problems:
+                raise ProjectError([Problem("file", str(path), None, m) for m in problems[:MAX_LAYOUT_PROBLEMS]],
+                                   "the results file is damaged and cannot be read")
             rf = _read(f)
     except ProjectError:
         raise

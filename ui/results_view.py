@@ -39,7 +39,6 @@ at their static state).
 """
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -111,7 +110,7 @@ class TrackLine:
         track passed the solver's checks (connected, collinear) when the run compiled; None when the
         project does not name the track, its members or joints as the results do."""
         if rf.project_json is not None:
-            project = Project(json.loads(rf.project_json))
+            project = rf.stored_project()
         line = None if project is None else track_pick.analysis_track_line(project, rf.analysis_id)
         rows = {j: k for k, j in enumerate(rf.joint_ids)}
         if line is None or any(j not in rows for j in line.joints):

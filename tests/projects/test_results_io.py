@@ -289,7 +289,7 @@ def test_load_errors_are_project_errors_naming_the_file(runs, tmp_path):
     good = save_results(tmp_path / "good.h5", *done["run"])
     with h5py.File(good, "a") as f:
         del f["wheels/lam"]
-    assert "damaged" in problem(good)
+    assert problem(good) == "/wheels/lam: missing; accepted: a dataset of numbers"
     newer = save_results(tmp_path / "newer.h5", *done["run"])
     with h5py.File(newer, "a") as f:
         f.attrs["format_version"] = FORMAT_VERSION + 1

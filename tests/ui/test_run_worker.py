@@ -337,3 +337,25 @@ def test_a_large_run_asks_first_and_a_refused_one_never_starts(qtbot, controller
         assert not run.start()
     log = run.log.toPlainText()
     assert "refused" in log and "use a higher speed" in log and not run.is_running
+
+
+@pytest.mark.parametrize("damage", ["0-d time", "numbers as joint ids"])
+def test_a_hostile_results_file_beside_the_project_is_an_error_in_the_log(qtbot, controller_for, make_run, tmp_path,
+                                                                          damage):
+    """A results file of the right format but a broken layout (issue 14 item 2) opens as an error
+    in the log naming the dataset; no results are shown and nothing is raised."""
+    import h5py
+
+    from tests.projects.test_hostile_results import HOSTILE
+
+    c = controller_for("ss-beam-sprung-mass")
+    project_file = tmp_path / "beam.vtsi.json"
+    c.save(project_file)
+    run = make_run(c)
+    run_and_wait(qtbot, run)
+    with h5py.File(results_path(project_file), "a") as f:
+        HOSTILE[damage][0](f)
+    run2 = make_run(c)
+    assert run2.load_results_for(project_file) is None and run2.current_results is None
+    log = run2.log.toPlainText()
+    assert "error" in log and HOSTILE[damage][1] in log
