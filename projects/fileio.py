@@ -146,8 +146,10 @@ def loads_project(text: str, source: str = "<string>") -> Project:
 
 
 def load_project(path) -> Project:
-    """The project in the file ``path`` (UTF-8, with or without a byte-order mark); see loads_project."""
+    """The project in the file ``path`` (UTF-8, with or without a byte-order mark); see loads_project.
+    Temporaries of killed saves of that file older than STALE_TEMPORARY_S are removed first."""
     source = os.fspath(path)
+    _remove_stale_temporaries(*os.path.split(os.path.abspath(source)))
     try:
         with open(source, encoding="utf-8-sig") as f:
             text = f.read()
@@ -215,7 +217,7 @@ def atomic_path(path) -> Iterator[str]:
 
 
 #: A temporary file of :func:`atomic_path` older than this (s) is debris of a save that was killed
-#: (no save of ours takes an hour); the next save of the same file removes it.
+#: (no save of ours takes an hour); the next save or open of the same file removes it.
 STALE_TEMPORARY_S = 3600.0
 
 

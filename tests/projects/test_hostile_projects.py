@@ -19,7 +19,7 @@ from app.cli import main
 from projects.errors import ProjectError
 from projects.document import Project, empty_document
 from projects.examples import example_path, list_examples
-from projects.fileio import MAX_DEPTH, STALE_TEMPORARY_S, loads_project, save_project
+from projects.fileio import MAX_DEPTH, STALE_TEMPORARY_S, load_project, loads_project, save_project
 from projects.validation import check
 
 REPLACEMENTS = (None, True, -1, 0, 1e308, -1e308, float("nan"), float("inf"), "", "x" * 200, "\udc80", [], {},
@@ -108,8 +108,8 @@ def test_validate_prints_a_lone_surrogate_on_a_strict_terminal(tmp_path, monkeyp
 
 def test_a_save_removes_stale_temporaries_of_killed_saves(tmp_path):
     """Temporaries of the same file older than STALE_TEMPORARY_S (a save killed long ago) are
-    removed by the next save; a younger one (a save that may still be going) and other files'
-    are kept."""
+    removed by the next save or open; a younger one (a save that may still be going) and other
+    files' are kept."""
     target = tmp_path / "b.vtsi.json"
     old, young, other = (tmp_path / n for n in (".b.vtsi.json.0123abcd.tmp", ".b.vtsi.json.89abcdef.tmp",
                                                 ".c.vtsi.json.0123abcd.tmp"))
@@ -121,3 +121,6 @@ def test_a_save_removes_stale_temporaries_of_killed_saves(tmp_path):
     save_project(Project(empty_document()), target)
     assert not old.exists() and young.exists() and other.exists()
     assert json.loads(target.read_text())["format"]
+    os.utime(young, (past, past))  # the next open removes it once it is stale
+    load_project(target)
+    assert not young.exists() and other.exists()

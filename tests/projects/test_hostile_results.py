@@ -16,6 +16,7 @@ from projects.errors import ProjectError
 from projects.examples import example_path
 from projects.fileio import load_project
 from projects.results_io import load_results, save_results
+from projects.results_layout import LAYOUT
 
 
 @pytest.fixture(scope="module")
@@ -84,3 +85,22 @@ def test_a_hostile_stored_project_is_ignored(good, tmp_path):
     rf = load_results(path)
     assert rf.stored_project() is None
     assert load_results(good).stored_project() is not None
+
+
+@pytest.mark.parametrize("name", [n for n in LAYOUT if LAYOUT[n][1]])
+def test_every_dataset_the_loader_reads_is_checked(good, tmp_path, name):
+    """Each dataset of the layout (projects.results_layout.LAYOUT), replaced by one with an extra
+    dimension (or added so, when the good file has none of it), is refused naming that dataset."""
+    path = tmp_path / "bad.vtsi.h5"
+    shutil.copy(good, path)
+    kind, dims, _ = LAYOUT[name]
+    with h5py.File(path, "a") as f:
+        if name in f:
+            del f[name]
+        shape = (2,) * (len(dims) + 1)
+        dtype = {"text": h5py.string_dtype("utf-8"), "int": np.int64, "float": float}[kind]
+        f.create_dataset(name, data=np.full(shape, "x").astype(object) if kind == "text" else np.zeros(shape),
+                         dtype=dtype)
+    with pytest.raises(ProjectError) as err:
+        load_results(path)
+    assert any(p.message.startswith(f"/{name}: has {len(dims) + 1} dimensions") for p in err.value.problems)

@@ -3,8 +3,12 @@ found again for a project whose previous session did not end cleanly."""
 from __future__ import annotations
 
 import os
+import subprocess
+import sys
+from pathlib import Path
 
 from projects.commands import SetCell
+from projects.examples import example_path
 from projects.fileio import load_project, save_project
 from ui.autosave import Autosaver, find_recovery, recovery_path
 from ui.document import DocumentController
@@ -51,3 +55,62 @@ def test_timer_writes_the_recovery_file(qtbot, tmp_path, controller_for):
     c.push(SetCell("joints", "J1", "z", 2.0))
     qtbot.waitUntil(saver.path.exists, timeout=2000)
     saver.timer.stop()
+
+
+_EDIT_AND_WAIT = r"""
+import os, sys, time
+os.environ["QT_QPA_PLATFORM"] = "offscreen"
+from pathlib import Path
+from PySide6.QtCore import QSettings
+from PySide6.QtWidgets import QApplication
+from projects.commands import SetCell
+from ui.autosave import recovery_path
+from ui.main_window import MainWindow
+
+project, recovery_dir, ini = map(Path, sys.argv[1:4])
+app = QApplication([])
+w = MainWindow(QSettings(str(ini), QSettings.IniFormat), recovery_dir, autosave_ms=50)
+assert w.open_path(project, ask_first=False)
+w.controller.push(SetCell("joints", "J1", "z", 2.5))
+target = recovery_path(recovery_dir, project)
+while not target.exists():
+    app.processEvents()
+    time.sleep(0.01)
+print("autosaved", flush=True)
+while True:  # keep running, edited and unsaved, until killed
+    app.processEvents()
+    time.sleep(0.05)
+"""
+
+
+def test_a_killed_session_is_offered_back_with_its_edit(qtbot, tmp_path, settings):
+    """A real GUI process edits a saved project (joint J1 z → 2.5 m), autosaves, and is killed
+    (SIGKILL: no clean-up runs). The next window opening the project offers the recovery file, and
+    accepting it restores the edit; the project file itself is untouched (issue 14: the recovery
+    tested with a killed process)."""
+    from ui.main_window import MainWindow
+
+    from .test_main_window import Answers
+
+    project = tmp_path / "beam.vtsi.json"
+    save_project(load_project(example_path("ss-beam-moving-force")), project)
+    before = project.read_bytes()
+    recovery_dir = tmp_path / "recovery"
+    root = Path(__file__).resolve().parents[2]
+    proc = subprocess.Popen([sys.executable, "-c", _EDIT_AND_WAIT, str(project), str(recovery_dir),
+                             str(tmp_path / "child.ini")], stdout=subprocess.PIPE, text=True, cwd=root,
+                            env={**os.environ, "PYTHONPATH": str(root)})
+    try:
+        assert proc.stdout.readline().strip() == "autosaved"
+    finally:
+        proc.kill()
+        proc.wait(timeout=30)
+    assert project.read_bytes() == before
+    w = MainWindow(settings, recovery_dir, autosave_ms=3_600_000)
+    qtbot.addWidget(w)
+    w.ask = Answers(recover=True)
+    assert w.open_path(project, ask_first=False)
+    assert "recover" in w.ask.asked
+    assert w.controller.project.find("joints", "J1")["z"] == 2.5
+    w.controller.undo_stack.setClean()
+    w.close()

@@ -339,23 +339,27 @@ def test_a_large_run_asks_first_and_a_refused_one_never_starts(qtbot, controller
     assert "refused" in log and "use a higher speed" in log and not run.is_running
 
 
-@pytest.mark.parametrize("damage", ["0-d time", "numbers as joint ids"])
-def test_a_hostile_results_file_beside_the_project_is_an_error_in_the_log(qtbot, controller_for, make_run, tmp_path,
-                                                                          damage):
-    """A results file of the right format but a broken layout (issue 14 item 2) opens as an error
-    in the log naming the dataset; no results are shown and nothing is raised."""
+def test_every_hostile_results_file_beside_the_project_is_an_error_in_the_log(qtbot, controller_for, make_run,
+                                                                             tmp_path):
+    """Each hostile results file of tests/projects/test_hostile_results.py (a right format, a broken
+    layout: issue 14 item 2), found beside the project, opens as an error in the log naming the
+    dataset; no results are shown and nothing is raised."""
+    import shutil
+
     import h5py
 
+    from projects.results_io import save_results
     from tests.projects.test_hostile_results import HOSTILE
 
     c = controller_for("ss-beam-sprung-mass")
     project_file = tmp_path / "beam.vtsi.json"
     c.save(project_file)
-    run = make_run(c)
-    run_and_wait(qtbot, run)
-    with h5py.File(results_path(project_file), "a") as f:
-        HOSTILE[damage][0](f)
-    run2 = make_run(c)
-    assert run2.load_results_for(project_file) is None and run2.current_results is None
-    log = run2.log.toPlainText()
-    assert "error" in log and HOSTILE[damage][1] in log
+    good = save_results(tmp_path / "good.h5", *run_to_end(c.project), project=c.project)
+    for name, (damage, expected) in HOSTILE.items():
+        shutil.copy(good, results_path(project_file))
+        with h5py.File(results_path(project_file), "a") as f:
+            damage(f)
+        run = make_run(c)
+        assert run.load_results_for(project_file) is None and run.current_results is None, name
+        log = run.log.toPlainText()
+        assert "error" in log and expected in log, name
