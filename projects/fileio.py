@@ -192,7 +192,7 @@ def dumps_project(project: Project) -> str:
 
 @contextmanager
 def atomic_path(path) -> Iterator[str]:
-    """The path of a new, empty temporary file next to ``path`` (".<name>.<8 hex>.tmp", created
+    """The path of a new, empty temporary file next to ``path`` (".<name>.<pid>-<8 hex>.tmp", created
     with mode 0o666 less the umask, as ``open`` creates a file) for the block to write; when the
     block ends normally the file is flushed to disk, renamed over ``path`` and the directory entry
     flushed too where the platform allows, so ``path`` is either the old file or the whole new one
@@ -200,7 +200,7 @@ def atomic_path(path) -> Iterator[str]:
     untouched; the exception propagates."""
     directory, name = os.path.split(os.path.abspath(os.fspath(path)))
     _remove_stale_temporaries(directory, name)
-    temporary = os.path.join(directory, f".{name}.{uuid.uuid4().hex[:8]}.tmp")
+    temporary = os.path.join(directory, f".{name}.{os.getpid()}-{uuid.uuid4().hex[:8]}.tmp")
     os.close(os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0), 0o666))
     try:
         yield temporary
@@ -217,22 +217,41 @@ def atomic_path(path) -> Iterator[str]:
 
 
 #: A temporary file of :func:`atomic_path` older than this (s) is debris of a save that was killed
-#: (no save of ours takes an hour); the next save or open of the same file removes it.
+#: (no save of ours takes an hour), whatever process wrote it.
 STALE_TEMPORARY_S = 3600.0
 
 
+def _process_gone(pid: int) -> bool:
+    """True when no process ``pid`` runs (POSIX: signal 0 probes without sending anything). On
+    Windows there is no harmless probe (``os.kill`` terminates), so a process is never known gone
+    there and only the age rule applies."""
+    if os.name != "posix" or pid == os.getpid():
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except OSError:  # alive but not ours (PermissionError), or cannot tell
+        return False
+    return False
+
+
 def _remove_stale_temporaries(directory: str, name: str) -> None:
-    """Remove ".<name>.<8 hex>.tmp" files in ``directory`` last modified more than
-    STALE_TEMPORARY_S ago (younger ones may belong to a save still going in another process)."""
-    pattern = re.compile(r"\." + re.escape(name) + r"\.[0-9a-f]{8}\.tmp")
+    """Remove the temporaries of ``name`` in ``directory`` that no save is writing: those of a
+    process that is gone (".<name>.<pid>-<8 hex>.tmp", the pid no longer running) and any older
+    than STALE_TEMPORARY_S (also the ".<name>.<8 hex>.tmp" of earlier versions). A temporary of
+    a live process (a save still going elsewhere) is kept."""
+    pattern = re.compile(r"\." + re.escape(name) + r"\.(?:(\d+)-)?[0-9a-f]{8}\.tmp")
     try:
         entries = list(os.scandir(directory))
     except OSError:
         return
     now = time.time()
     for entry in entries:
+        m = pattern.fullmatch(entry.name)
         try:
-            if pattern.fullmatch(entry.name) and entry.is_file() and now - entry.stat().st_mtime > STALE_TEMPORARY_S:
+            if m and entry.is_file() and ((m[1] is not None and _process_gone(int(m[1])))
+                                          or now - entry.stat().st_mtime > STALE_TEMPORARY_S):
                 os.remove(entry.path)
         except OSError:  # gone already, or not ours to remove: leave it
             pass

@@ -107,20 +107,28 @@ def test_validate_prints_a_lone_surrogate_on_a_strict_terminal(tmp_path, monkeyp
 
 
 def test_a_save_removes_stale_temporaries_of_killed_saves(tmp_path):
-    """Temporaries of the same file older than STALE_TEMPORARY_S (a save killed long ago) are
-    removed by the next save or open; a younger one (a save that may still be going) and other
-    files' are kept."""
+    """Debris of killed saves (issue 14 item 4): the next save or open of the same file removes its
+    temporaries written by a process that is gone (the pid in the name) and any older than
+    STALE_TEMPORARY_S; a fresh temporary of a live process (a save still going) and other files'
+    temporaries are kept."""
+    import subprocess
+    import sys
+
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
     target = tmp_path / "b.vtsi.json"
-    old, young, other = (tmp_path / n for n in (".b.vtsi.json.0123abcd.tmp", ".b.vtsi.json.89abcdef.tmp",
-                                                ".c.vtsi.json.0123abcd.tmp"))
-    for p in (old, young, other):
+    names = {"killed": f".b.vtsi.json.{dead.pid}-0123abcd.tmp", "live": f".b.vtsi.json.{os.getppid()}-89abcdef.tmp",
+             "old": ".b.vtsi.json.fedcba98.tmp", "other": f".c.vtsi.json.{dead.pid}-0123abcd.tmp"}
+    paths = {k: tmp_path / n for k, n in names.items()}
+    for p in paths.values():
         p.write_text("partial")
     past = time.time() - STALE_TEMPORARY_S - 60
-    os.utime(old, (past, past))
-    os.utime(other, (past, past))
+    os.utime(paths["old"], (past, past))
     save_project(Project(empty_document()), target)
-    assert not old.exists() and young.exists() and other.exists()
+    gone = {k for k, p in paths.items() if not p.exists()}
+    expected = {"killed", "old"} if os.name == "posix" else {"old"}
+    assert gone == expected
     assert json.loads(target.read_text())["format"]
-    os.utime(young, (past, past))  # the next open removes it once it is stale
+    os.utime(paths["live"], (past, past))  # once stale by age, the next open removes it too
     load_project(target)
-    assert not young.exists() and other.exists()
+    assert not paths["live"].exists() and paths["other"].exists()
