@@ -489,9 +489,6 @@ def _read(f) -> ResultsFile:
                                       num("contact_tension/lam"), ints("contact_tension/n_steps")))
     del ct
     names = strs("train_names") if "train_names" in f else (SINGLE_TRAIN,)
-    lam, axle_s = num("wheels/lam"), num("axles/s")
-    wheel_train = _train_index(ints("wheels/train") if "train" in f["wheels"] else None, lam, names, "wheels/train")
-    axle_train = _train_index(ints("axles/train") if "train" in f["axles"] else None, axle_s, names, "axles/train")
     labels = strs("vehicle/labels")
     if "part" in f["vehicle"]:
         roles = tuple(DofRole(p, None if n < 0 else int(n), m or None)
@@ -506,9 +503,9 @@ def _read(f) -> ResultsFile:
         dt=float(a["dt"]), speed=float(a["speed"]),
         joint_ids=strs("ids/joints"), member_ids=strs("ids/members"),
         t=num("time/t"), t_half=num("time/t_half"),
-        lam=lam, wheel_s=num("wheels/s"), wheel_member=ints("wheels/member"),
+        lam=num("wheels/lam"), wheel_s=num("wheels/s"), wheel_member=ints("wheels/member"),
         wheel_car=ints("wheels/car"), wheel_labels=strs("wheels/labels"),
-        axle_s=axle_s, axle_loads=num("axles/loads"), axle_labels=strs("axles/labels"),
+        axle_s=num("axles/s"), axle_loads=num("axles/loads"), axle_labels=strs("axles/labels"),
         output_joint_ids=strs("joints/ids"), joint_u=num("joints/u"), joint_v=num("joints/v"),
         joint_a=num("joints/a"),
         vehicle_u=num("vehicle/u"), vehicle_v=num("vehicle/v"), vehicle_a=num("vehicle/a"),
@@ -526,21 +523,9 @@ def _read(f) -> ResultsFile:
         contact_loss=tuple(ContactLoss(int(w), *(float(v) for v in row)) for w, *row in zip(
             ints("contact_loss/wheel"), *(num(f"contact_loss/{k}") for k in LOSS_FIELDS))) if "contact_loss" in f else (),
         gap=num("wheels/gap") if "gap" in f["wheels"] else None,
-        wheel_train=wheel_train, axle_train=axle_train, train_names=names,
+        wheel_train=ints("wheels/train") if "train" in f["wheels"] else None,
+        axle_train=ints("axles/train") if "train" in f["axles"] else None, train_names=names,
     )
-
-
-def _train_index(index: np.ndarray | None, history: np.ndarray, names: tuple, where: str) -> np.ndarray:
-    """A file's /wheels/train or /axles/train checked against its histories (one entry per column of
-    ``history``) and its train names; None (a file without trains): every entry 0. Raises ValueError
-    (the file is damaged) when they do not fit."""
-    n = history.shape[-1] if history.ndim else 0
-    if index is None:
-        return np.zeros(n, dtype=np.int64)
-    if index.shape != (n,) or (n and not (index.min() >= 0 and index.max() < len(names))):
-        raise ValueError(f"/{where} does not fit the file: shape {index.shape}, expected ({n},) train indices "
-                         f"from 0 to {len(names) - 1} ({len(names)} train names)")
-    return index
 
 
 #: A train DOF label as versions before roles wrote it: "car 2: bogie 1 pitch", "car 1: joint 7 uz",

@@ -25,7 +25,8 @@ SMALL_DATASET = 65536
 #: (the same symbol is the same length everywhere) or a fixed length. Symbols: T integer steps
 #: (≥ 2), H half steps (T − 1), N bridge joints, B bridge members, W wheels, A moving-force axles,
 #: J output joints, D train DOFs, C cars, R support joints, M output members, K contact-tension
-#: records, L loss-of-contact records, Q modes, X warnings.
+#: records, L loss-of-contact records, Q modes, X warnings, P trains (traffic scenarios; files
+#: written before them have no train datasets: one train).
 LAYOUT: dict[str, tuple[str, tuple, bool]] = {
     "ids/joints": ("text", ("N",), True), "ids/members": ("text", ("B",), True),
     "time/t": ("float", ("T",), True), "time/t_half": ("float", ("H",), True),
@@ -34,6 +35,8 @@ LAYOUT: dict[str, tuple[str, tuple, bool]] = {
     "wheels/labels": ("text", ("W",), True), "wheels/gap": ("float", ("T", "W"), False),
     "axles/s": ("float", ("T", "A"), True), "axles/loads": ("float", ("A",), True),
     "axles/labels": ("text", ("A",), True),
+    "wheels/train": ("int", ("W",), False), "axles/train": ("int", ("A",), False),
+    "train_names": ("text", ("P",), False),
     "joints/ids": ("text", ("J",), True), "joints/u": ("float", ("T", "J", 6), True),
     "joints/v": ("float", ("T", "J", 6), True), "joints/a": ("float", ("H", "J", 6), True),
     "vehicle/u": ("float", ("T", "D"), True), "vehicle/v": ("float", ("T", "D"), True),
@@ -68,6 +71,7 @@ ATTRIBUTES: dict[tuple[str, str], str] = {
 #: high end (exclusive), or None for no upper bound).
 INDEX_RANGES: dict[str, tuple[int, str | None]] = {
     "wheels/member": (-1, "B"), "wheels/car": (0, "C"), "vehicle/car": (0, "C"),
+    "wheels/train": (0, "P"), "axles/train": (0, "P"),
     "contact_tension/wheel": (0, "W"), "contact_loss/wheel": (0, "W"), "contact_tension/n_steps": (0, None),
 }
 
@@ -159,7 +163,8 @@ def layout_problems(f, size_on_disk: int) -> list[str]:
         if name not in shapes:
             continue
         values = np.asarray(f[name][()])
-        top = None if high is None else max(dims.get(high, 0), 1 if name.endswith("car") else 0)
+        # a file without cars, or without train names (one train), still has car 0, train 0
+        top = None if high is None else max(dims.get(high, 0), 1 if name.endswith(("car", "train")) else 0)
         if values.size and (values.min() < low or (top is not None and values.max() >= top)):
             problems.append(f"/{name}: values {values.min()} … {values.max()}; accepted: {low} … "
                             f"{'any' if top is None else top - 1}")

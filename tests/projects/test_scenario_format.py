@@ -355,8 +355,10 @@ def test_a_results_file_without_trains_opens_as_one_train(short_scenario, tmp_pa
     assert rf.wheel_train.tolist() == [0] * results.lam.shape[1]
 
 
-@pytest.mark.parametrize("bad", ["shape", "index"])
-def test_a_results_file_whose_trains_do_not_fit_is_damaged(short_scenario, tmp_path, bad):
+@pytest.mark.parametrize("bad, words", [("shape", "/wheels/train: dimension 1 is"),
+                                        ("index", "/wheels/train: values 7 … 7; accepted: 0 … 2")])
+def test_a_results_file_whose_trains_do_not_fit_is_damaged(short_scenario, tmp_path, bad, words):
+    """Checked with the file's layout (projects.results_layout) before anything is read."""
     from projects.results_io import load_results, save_results
 
     project, compiled, results = short_scenario
@@ -368,7 +370,7 @@ def test_a_results_file_whose_trains_do_not_fit_is_damaged(short_scenario, tmp_p
     with pytest.raises(ProjectError) as error:
         load_results(path)
     [p] = error.value.problems
-    assert p.entity == "file" and "damaged" in p.message and "/wheels/train" in p.message
+    assert p.entity == "file" and "damaged" in error.value.title and p.message.startswith(words), p.message
 
 
 def test_a_sweep_of_the_double_track_example_runs_coupled_and_the_report_says_so():
