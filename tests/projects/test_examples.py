@@ -15,7 +15,12 @@ one exists — the check is then also made here, or its result is quoted in the 
 * ss-beam-sprung-mass: against the coupled modal ODE of tests/solver/references.py
   (``sprung_mass_modal_ode``, 8 modes, DOP853), run here: peak midspan deflection −2.4070 mm
   (example: −2.4047 mm, 0.10 %), λ 55 570 … 57 239 N on the beam;
-* viaduct-3d: the static support reactions carry the bridge's whole weight.
+* viaduct-3d: the static support reactions carry the bridge's whole weight;
+* double-track (two trains meeting at midspan, issue 12): the dead-load sag at midspan D15 is the
+  simply supported span's 5·w·L⁴/(384·EI); both trains are named in the results, each wheel
+  belongs to its train, the static stage carries both trains' weight (4 ICE 3 coaches) and both
+  fronts are at midspan (one on each track) at the meeting time the example's entry times were
+  chosen for.
 
 Stored numbers are compared with a relative tolerance of 2e-3 (regression; they move only if the
 solver's numerics or the examples change).
@@ -34,7 +39,7 @@ from solver.constants import G_ACCEL
 
 from tests.solver.references import fryba_moving_force, sprung_mass_modal_ode
 
-NAMES = ["paper-two-span", "ss-beam-moving-force", "ss-beam-sprung-mass", "viaduct-3d"]
+NAMES = ["paper-two-span", "ss-beam-moving-force", "ss-beam-sprung-mass", "viaduct-3d", "double-track"]
 RTOL = 2e-3
 
 #: Stored key numbers (first run; see the module docstring): train-induced vertical deflection
@@ -55,6 +60,11 @@ REFERENCE = {
                        uz_min={"D16": -0.000827688, "D52": -0.001229693, "R52": -0.001523117},
                        uz_max={"D52": 0.0003933928}, lam=(126550.5, 168890.5), static_uz={"D52": -0.01038648},
                        warnings=0),
+    # both trains together (the multi-train solver of issue 12; first run, 0.5 s wall time)
+    "double-track": dict(steps=1186, train_weight=4 * 62_000 * G_ACCEL,
+                         uz_min={"D15": -0.001432579, "R1.15": -0.001439054, "R2.15": -0.001431416},
+                         uz_max={"D15": 7.028941e-05}, lam=(150108.5, 152914.9), static_uz={"D15": -0.008691686},
+                         warnings=0),
 }
 
 
@@ -78,7 +88,7 @@ def train_uz(compiled, results, joint_id):
     return results.joint_u[:, k, 2] - results.bridge_static[j, 2]
 
 
-def test_the_four_examples_are_bundled_and_found():
+def test_the_five_examples_are_bundled_and_found():
     assert list_examples() == sorted(NAMES)
     assert example_path("viaduct-3d") == example_path("viaduct-3d.vtsi.json")
     assert example_path("viaduct-3d").is_file()
@@ -175,3 +185,33 @@ def test_viaduct_static_reactions_carry_bridge_and_train(runs):
     assert total == pytest.approx(weight, rel=1e-9)
     # the eccentric track twists the deck: the rail under the wheels moves more than the deck axis
     assert train_uz(compiled, results, "R52").min() < 1.2 * train_uz(compiled, results, "D52").min()
+
+
+def test_double_track_dead_load_sag_is_the_simply_supported_closed_form(runs):
+    """Midspan of a simply supported span under uniform load w: 5·w·L⁴/(384·EI) (the rail lines are
+    massless, so w is the box's self-weight and the superimposed dead load)."""
+    project, compiled, results = runs("double-track")
+    mat, sec = project.find("materials", "C50/60"), project.find("sections", "box girder")
+    w = mat["density"] * sec["A"] * G_ACCEL + project.find("member_loads", "SDL1")["w"]
+    expected = -5 * w * 30.0**4 / (384 * mat["E"] * sec["Iy"])
+    assert results.bridge_static[compiled.joint_index("D15"), 2] == pytest.approx(expected, rel=1e-3)
+
+
+def test_double_track_trains_meet_at_midspan(runs):
+    """Two trains, each on its own track (module docstring): names, the wheels' trains, Σλ of the
+    static stage = both trains' weight (closed form: 4 ICE 3 coaches of 62 t), and at the meeting
+    time the front wheel of each train at the span's midspan (15 m), one on each track."""
+    from projects.examples.make_examples import DT_ENTRY_1, DT_SPAN, DT_SPEEDS_KMH
+
+    project, compiled, results = runs("double-track")
+    assert tuple(results.train_names) == compiled.train_names == ("northbound", "southbound")
+    wheel_train = np.asarray(results.wheel_train)
+    assert [int((wheel_train == k).sum()) for k in (0, 1)] == [8, 8]
+    assert results.static.train_weight == pytest.approx(4 * 62_000 * G_ACCEL, rel=1e-12)
+    assert results.static.lam_sum == pytest.approx(results.static.train_weight, rel=1e-9)
+    t_meet = DT_ENTRY_1 + (DT_SPAN / 2) / (DT_SPEEDS_KMH[0] / 3.6)
+    k = int(np.argmin(np.abs(results.t - t_meet)))
+    fronts = [results.wheel_s[k, int(np.flatnonzero(wheel_train == train)[0])] for train in (0, 1)]
+    step = DT_SPEEDS_KMH[0] / 3.6 * float(results.t[1] - results.t[0])
+    assert fronts == pytest.approx([DT_SPAN / 2] * 2, abs=step)
+    assert results.contact_tension == () and results.valid
