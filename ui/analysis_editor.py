@@ -24,13 +24,25 @@ default duration, until the train has left plus the tail) and its warnings — a
 coarse-Δt check (:func:`solver.analysis.time_step_warning`, fewer than
 ``MIN_STEPS_PER_PERIOD`` steps per period of the frequency of interest). It needs the project
 compiled (~0.1 s), so it is refreshed shortly after the edits stop.
+
+Traffic scenarios
+-----------------
+Under the form, the analysis's further trains (``other_trains``, one object per train: train,
+track, direction, start or entry time, speed, acceleration, speed profile, irregularity) are a small
+spreadsheet (:class:`OtherTrainsRows`, a :class:`ui.list_rows.RowList`: every edit one undo step
+setting the whole list, cells tinted with the validator's messages); *Add train* appends one (the
+project's first train and track, at the analysis's speed), *Remove* deletes the selected ones (the
+last one removes the list). With the hint line, the preview under it
+(:class:`ui.scenario_preview.ScenarioPreview`) plots the front wheel's s (m) of every train against
+t (s) over the run, from the solver's plan; it is cleared while the analysis does not compile (the
+hint line says why).
 """
 from __future__ import annotations
 
 from PySide6.QtCore import QTimer
 from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QScrollArea, QVBoxLayout, QWidget
 
-from projects.commands import UNSET, InsertRows, next_id
+from projects.commands import UNSET, InsertRows, SetCell, next_id
 from projects.compile import compile_analysis
 from projects.errors import ProjectError
 from projects.catalogue import ANALYSIS, BRIDGE
@@ -39,7 +51,9 @@ from solver import integrator
 from solver.errors import SolverError
 
 from .forms import MESSAGE_STYLE, ChoiceEdit, FormGrid, LazyRefresh, RowEditor, ValueEdit, set_fields
-from .table_model import Column
+from .list_rows import RowList
+from .scenario_preview import ScenarioPreview, scenario_of
+from .table_model import Column, TableModel, TableView
 
 TABLE = "analyses"
 KMH_PER_MS = 3.6
@@ -58,10 +72,14 @@ CHOICE_LABELS = {
 NO_IRREGULARITY = ""
 #: The entries of ``bridge`` besides the representation: the modal model's (absent with 'full').
 MODAL_SIZES = tuple(k for k in BRIDGE.fields if k != "representation")
+#: The analysis's list of further trains, edited in its own spreadsheet (:class:`OtherTrainsRows`).
+OTHER_TRAINS = "other_trains"
 #: The form's fields, in catalogue order: the analysis's own (not its id, nor the sweep, which the
-#: sweep view edits), the ``bridge`` object's entries in the place of ``bridge``.
-FORM_FIELDS = {k: f for key, field in ANALYSIS.fields.items() if key not in ("id", "sweep")
+#: sweep view edits, nor the other trains), the ``bridge`` object's entries in the place of ``bridge``.
+FORM_FIELDS = {k: f for key, field in ANALYSIS.fields.items() if key not in ("id", "sweep", OTHER_TRAINS)
                for k, f in (BRIDGE.fields.items() if key == "bridge" else [(key, field)])}
+#: The project's names of the directions of travel, the default first.
+DIRECTIONS = ("forward", "backward")
 
 
 def placeholder(field) -> str:
@@ -85,13 +103,53 @@ def _choices(key: str, field) -> list[tuple[str, str]]:
     return [(labels.get(v, v), v) for v in field.check.choices]
 
 
+def _ids(project, table: str) -> list:
+    """The ids of a table's rows; [] for a table the document does not have (a top-level table
+    besides the model's, absent: ``speed_profiles``)."""
+    rows = project.data.get(table)
+    return [r.get("id") for r in rows if isinstance(r, dict)] if isinstance(rows, list) else []
+
+
+class OtherTrainsRows(RowList):
+    """The ``other_trains`` of the analysis ``row()``: one row per further train (see the module
+    docstring); ``command(value)`` stores the list. A new train runs the project's first train on its
+    first track at the analysis's speed."""
+
+    path = (OTHER_TRAINS,)
+    noun = "other train"
+    columns = (
+        Column("train", "Train", kind="text", tip="the id of a train"),
+        Column("track", "Track", kind="text", tip="the id of the track it runs on"),
+        Column("direction", "Direction", kind="choice", optional=True, choices=DIRECTIONS,
+               tip="forward: along the track's s (default); backward: against it, from s = L"),
+        Column("start", "Start", "m", optional=True,
+               tip="track coordinate of the front wheel at t = 0; empty: from the entry time, or two track "
+                   "elements before the entry end; not with an entry time"),
+        Column("entry_time", "Entry time", "s", optional=True,
+               tip="time at which the front wheel passes the track's entry end (s = 0 forward, s = L backward)"),
+        Column("speed", "Speed", "m/s", tip="initial (or constant) speed"),
+        Column("acceleration", "Acceleration", "m/s²", optional=True,
+               tip="negative to brake; default 0 (constant speed)"),
+        Column("speed_profile", "Speed profile", kind="text", optional=True,
+               tip="the id of a speed profile (replaces speed and acceleration); empty: none"),
+        Column("irregularity", "Irregularity", kind="text", optional=True,
+               tip="the id of an irregularity; empty: the analysis's"),
+    )
+
+    def new_row(self, project, rows: list) -> dict:
+        firsts = {"train": project.ids("trains")[:1], "track": project.ids("tracks")[:1]}
+        return {**{k: ids[0] for k, ids in firsts.items() if ids}, "speed": (self.row() or {}).get("speed", NEW_SPEED)}
+
+
 class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
     """Edit the analyses of the open project (see the module docstring for units).
 
     Public: ``set_analysis(id)``, ``current_id()``, ``new_analysis()``, ``refresh_hint() -> str``;
     the widgets ``chooser``, ``edits`` (field → line edit, plus ``"speed_kmh"``), ``choices``
     (field → combo: train, track, irregularity, interpolation, track_profile, representation),
-    ``form`` (its ``messages``: field → red message label), ``hint`` and ``other_problems``.
+    ``form`` (its ``messages``: field → red message label), ``hint``, ``other_problems``, the other
+    trains' ``other_trains_model`` / ``other_trains_table`` with ``add_train()`` and
+    ``remove_trains()``, and the ``preview`` (:class:`ui.scenario_preview.ScenarioPreview`).
     """
 
     table = "analyses"
@@ -143,11 +201,29 @@ class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
         self._hint_timer.setInterval(HINT_DELAY_MS)
         self._hint_timer.timeout.connect(self.refresh_hint)
 
+        self.other_trains_model = TableModel(controller, OtherTrainsRows(self._row, self._other_trains_command), self)
+        self.other_trains_table = TableView(self.other_trains_model)
+        self.other_trains_table.setMaximumHeight(160)
+        self.add_train_button = QPushButton("Add train")
+        self.add_train_button.clicked.connect(self.add_train)
+        self.remove_train_button = QPushButton("Remove")
+        self.remove_train_button.setToolTip("remove the selected trains")
+        self.remove_train_button.clicked.connect(self.remove_trains)
+        train_buttons = QHBoxLayout()
+        train_buttons.addWidget(QLabel("Other trains"))
+        train_buttons.addStretch(1)
+        train_buttons.addWidget(self.add_train_button)
+        train_buttons.addWidget(self.remove_train_button)
+        self.preview = ScenarioPreview()
+
         body = QWidget()
         body_layout = QVBoxLayout(body)
         body_layout.addWidget(self.form)
+        body_layout.addLayout(train_buttons)
+        body_layout.addWidget(self.other_trains_table)
         body_layout.addWidget(self.other_problems)
         body_layout.addWidget(self.hint)
+        body_layout.addWidget(self.preview)
         body_layout.addStretch(1)
         scroll = QScrollArea()
         scroll.setWidgetResizable(True)
@@ -205,6 +281,20 @@ class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
             changes.update({("bridge", size): UNSET for size in MODAL_SIZES})
         return self._set(changes)
 
+    def _other_trains_command(self, value):
+        """The command storing the analysis's ``other_trains`` (UNSET: removing them)."""
+        return None if self._id is None else SetCell(TABLE, self._id, OTHER_TRAINS, value)
+
+    def add_train(self) -> bool:
+        """Append a train to ``other_trains`` (see :class:`OtherTrainsRows`): one undo step."""
+        return self._id is not None and self.other_trains_model.insert_rows(self.other_trains_model.rowCount())
+
+    def remove_trains(self) -> bool:
+        """Delete the selected other trains (or the current one): one undo step."""
+        rows = self.other_trains_table.selected_rows()
+        current = self.other_trains_table.currentIndex()
+        return self.other_trains_model.delete_rows(rows or ([current.row()] if current.isValid() else []))
+
     def new_analysis(self) -> str | None:
         """Add an analysis (200 km/h, Δt = 1 ms, the first train and track) and show it; its id."""
         project = self.controller.project
@@ -227,10 +317,14 @@ class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
         self.chooser.set_choices([(i, i) for i in ids], self._id)
         row = self._row()
         self.form.setEnabled(row is not None)
+        self.other_trains_model.refresh()
+        self.add_train_button.setEnabled(row is not None)
+        self.remove_train_button.setEnabled(self.other_trains_model.rowCount() > 0)
         if row is None:
             self.form.show_problems({})
             self.other_problems.hide()
             self.hint.setText("No analysis: add one with New.")
+            self.preview.clear()
             return
         e, c = self.edits, self.choices
         speed = row.get("speed")
@@ -244,7 +338,7 @@ class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
                 e[key].show_value(value)
                 e[key].setEnabled(key not in MODAL_SIZES or modal)
             elif isinstance(field.check, Ref):
-                ids = [(i, i) for i in project.ids(field.check.table)]
+                ids = [(i, i) for i in _ids(project, field.check.table)]
                 none = [("none", NO_IRREGULARITY)] if field.nullable else []
                 c[key].set_choices(none + ids, value if value is not None else (NO_IRREGULARITY if none else None))
             else:
@@ -261,13 +355,16 @@ class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
 
     def refresh_hint(self) -> str:
         """Compile the analysis and show the solver's plan: steps, duration and warnings (the
-        coarse-Δt check among them). Returns the text shown."""
+        coarse-Δt check among them), and the trains' positions in the preview (cleared when the
+        analysis does not compile). Returns the text shown."""
         self._hint_timer.stop()
         if self._row() is None:
             return self.hint.text()
+        self.preview.clear()
         try:
             compiled = compile_analysis(self.controller.project, self._id, self.controller.problems)
             plan = integrator.plan(compiled.analysis)
+            runs, paths, tracks = scenario_of(compiled.analysis, plan)
         except ProjectError as error:
             more = len(error.problems) - 1
             text = (f"Steps: not known until the project compiles: {error.problems[0]}"
@@ -280,5 +377,6 @@ class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
                      + (" (until the train has left, plus the tail)" if compiled.analysis.duration is None else "")]
             lines += [f"Warning: {w}" for w in plan.warnings()]
             text = "\n".join(lines)
+            self.preview.draw(runs, paths, plan.duration, tracks)
         self.hint.setText(text)
         return text

@@ -9,8 +9,10 @@ arrays, so a 10⁴-member model draws as fast as a small one):
   spring to ground is a diamond at its joint;
 - tracks: thick translucent orange lines along their members, with an arrow at
   the middle pointing from the first member to the last;
-- the first analysis's train at its start position: its wheels (and moving-force
-  axles) as black dots on the track line (:func:`projects.track_pick.start_wheel_points`);
+- every train of the first analysis (its own, then its ``other_trains``) at its position at
+  t = 0 on its track: its wheels (and moving-force axles) as dots on the track line, black for a
+  single train, one palette colour per train for several (:func:`train_wheel_points`); a train
+  running backward is mirrored, its front towards s = 0;
 - the selection (joints, members, or a track's members) in yellow, whatever view selected it;
 - the members picked so far in "Draw track" mode in magenta;
 - for the results view: a deflected shape (:meth:`ModelView.show_deformed`) and
@@ -45,6 +47,7 @@ Mouse and keys
 """
 from __future__ import annotations
 
+import copy
 import math
 
 import numpy as np
@@ -54,8 +57,13 @@ from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QPushButton, QVBox
 
 from projects.changes import EVERYTHING, Change
 from projects.commands import CreateTrack, chain_members
+from projects.document import Project
 from projects.errors import ProjectError
 from projects.track_pick import ModelIndex, add_pick, pick_problem, start_wheel_points, track_line
+from solver.motion import SpeedTable
+from solver.scenario import TrainRun, resolve_path
+
+from .plots import color
 
 _S2, _S6 = math.sqrt(2.0), math.sqrt(6.0)
 #: Name → (2, 3) matrix taking global xyz (m) to the view's data coordinates (m).
@@ -77,12 +85,20 @@ _SELECTED_PEN = pg.mkPen(255, 200, 0, width=4)
 _PICK_PEN = pg.mkPen(220, 0, 220, width=5)
 _DEFORMED_PEN = pg.mkPen(220, 30, 30, width=1.5)
 _TRACK_BRUSH, _SELECTED_BRUSH = pg.mkBrush(255, 140, 0), pg.mkBrush(255, 200, 0)
+_WHEEL_BRUSH = pg.mkBrush(0, 0, 0)
 
 
 #: The tables the view draws (every field of their rows may matter) and the fields of an analysis
-#: row that place its train (the first analysis's wheels are drawn).
-DRAWN_TABLES = ("joints", "members", "rigid_links", "springs", "tracks", "trains", "vehicles")
-TRAIN_FIELDS = frozenset({"train", "track", "start"})
+#: row that place its trains (the first analysis's wheels are drawn; a speed matters to a train
+#: placed by its entry time).
+DRAWN_TABLES = ("joints", "members", "rigid_links", "springs", "tracks", "trains", "vehicles", "speed_profiles")
+TRAIN_FIELDS = frozenset({"train", "track", "start", "direction", "entry_time", "speed", "acceleration", "v_min",
+                          "v_max", "speed_profile", "other_trains"})
+#: The project's directions of travel → the solver's (:data:`solver.scenario.DIRECTIONS`).
+DIRECTION_SIGNS = {"forward": 1, "backward": -1}
+#: The id of the one analysis row of the document :func:`train_wheel_points` hands
+#: :func:`projects.track_pick.start_wheel_points` for each train.
+_PLACED = "placed train"
 
 
 def draws(change: Change) -> bool:
@@ -104,6 +120,71 @@ def _scatter(symbol: str, size: float, brush, z: float, pen=None) -> pg.ScatterP
     return item
 
 
+def _speed_table(project: Project, profile_id) -> SpeedTable | None:
+    """The speed profile row ``profile_id`` as a solver table (KeyError: there is none such)."""
+    rows = project.data.get("speed_profiles")
+    row = next((r for r in rows if isinstance(r, dict) and r.get("id") == profile_id), None) \
+        if isinstance(rows, list) else None
+    if row is None or not isinstance(row.get("points"), list):
+        raise KeyError(profile_id)
+    x, v = zip(*row["points"]) if row["points"] else ((), ())
+    return SpeedTable(row.get("by"), tuple(x), tuple(v))
+
+
+def _run_start(project: Project, train: dict, s_joint: np.ndarray) -> tuple[float, int] | None:
+    """(front-wheel start s₀ (m), direction ±1) of one train of an analysis (the analysis row, or an
+    item of its ``other_trains``) on a track with joints at ``s_joint``, as the solver resolves it
+    (:func:`solver.scenario.resolve_path`: the start, else from the entry time and the speed
+    profile, else two elements before the entry end); None when its settings are not valid."""
+    direction = DIRECTION_SIGNS.get(train.get("direction", "forward"))
+    if direction is None:
+        return None
+    try:
+        table = None if train.get("speed_profile") is None else _speed_table(project, train["speed_profile"])
+        run = TrainRun(None, None, train.get("speed", 0.0), train.get("acceleration", 0.0), train.get("v_min", 0.0),
+                       train.get("v_max"), table, direction, train.get("start"), train.get("entry_time"))
+        if run.faults("train"):
+            return None
+        path = resolve_path(run, s_joint)
+    except (KeyError, TypeError, ValueError, ZeroDivisionError):
+        return None
+    return path.start, direction
+
+
+def train_wheel_points(index: ModelIndex, analysis_id=None) -> list[np.ndarray]:
+    """Global xyz (n, 3) m of the wheels and axles at t = 0 of every train of an analysis (the first
+    one without ``analysis_id``): its own train first, then each of its ``other_trains``; a train
+    that cannot be placed (an invalid row, track or train) has none.
+
+    Each train is placed by :func:`projects.track_pick.start_wheel_points` (the compiler's cars, the
+    solver's spacing) with its front wheel at the start the solver resolves (:func:`_run_start`);
+    a train running backward is mirrored about its front wheel, so it trails towards larger s.
+    """
+    project = index.project
+    rows = [r for r in project.table("analyses") if isinstance(r, dict)]
+    row = rows[0] if analysis_id is None and rows else next((r for r in rows if r.get("id") == analysis_id), None)
+    if row is None:
+        return []
+    others = row.get("other_trains")
+    trains = [row, *(t for t in others if isinstance(t, dict))] if isinstance(others, list) else [row]
+    tracks = {r.get("id"): r for r in project.table("tracks") if isinstance(r, dict)}
+    out = []
+    for train in trains:
+        track = tracks.get(train.get("track")) if isinstance(train.get("track"), (str, int)) else None
+        line = track_line(index, track.get("members")) if track else None
+        placed = _run_start(project, train, line.s_joint) if line is not None and len(line.s_joint) > 1 else None
+        if placed is None:
+            out.append(np.zeros((0, 3)))
+            continue
+        start, direction = placed
+        one = copy.copy(index)  # the same joints and members, one analysis: this train at its start
+        one.project = Project({**project.data, "analyses": [
+            {"id": _PLACED, "train": train.get("train"), "track": train.get("track"), "start": start}]})
+        points = start_wheel_points(one, _PLACED)
+        out.append(points if direction > 0 else 2.0 * line.at(start) - points)
+    return out
+
+
 class ModelGeometry:
     """What the view draws, as index arrays into one joint coordinate array (Qt-free, numpy).
 
@@ -115,7 +196,8 @@ class ModelGeometry:
     link_ends : (nl, 2) joint indices of rigid links (master, slave);
     tracks : track id → member indices (drawable members, in track order);
     track_lines : track id → :class:`projects.track_pick.TrackLine` for connected tracks;
-    wheels : (n, 3) m, the first analysis's wheels at t = 0 (maybe none);
+    trains : the first analysis's trains' wheels at t = 0, one (n, 3) array (m) per train
+    (:func:`train_wheel_points`); wheels : all of them, (n, 3) m (maybe none);
     index : the :class:`projects.track_pick.ModelIndex` all this was read from (for track picks).
     """
 
@@ -156,7 +238,8 @@ class ModelGeometry:
             line = track_line(index, members)
             if line is not None:
                 self.track_lines[tid] = line
-        self.wheels = start_wheel_points(index)
+        self.trains = train_wheel_points(index)
+        self.wheels = np.vstack([np.zeros((0, 3)), *self.trains])
 
     def _joint(self, jid):
         return self.joint_index.get(jid) if isinstance(jid, (str, int)) else None
@@ -243,7 +326,7 @@ class ModelView(QWidget):
         self.joints_item = _scatter("o", 4, pg.mkBrush(90, 90, 90), 8)
         self.spring_markers_item = _scatter("d", 9, pg.mkBrush(20, 150, 60), 9)
         self.supports_item = _scatter("t1", 12, pg.mkBrush(210, 30, 30), 10)
-        self.wheels_item = _scatter("o", 8, pg.mkBrush(0, 0, 0), 11, pen=pg.mkPen("w"))
+        self.wheels_item = _scatter("o", 8, _WHEEL_BRUSH, 11, pen=pg.mkPen("w"))
         self.selected_joints_item = _scatter("o", 10, _SELECTED_BRUSH, 12, pen=pg.mkPen("k"))
         for item in (self.links_item, self.members_item, self.tracks_item, self.springs_item, self.deformed_item,
                      self.selected_members_item, self.pick_item, self.joints_item, self.spring_markers_item,
@@ -353,8 +436,15 @@ class ModelView(QWidget):
             self.track_arrows[tid] = arrow
 
     def _draw_wheels(self) -> None:
-        wheels = self.model_geometry.wheels if self._wheel_points is None else self._wheel_points
-        self._points(self.wheels_item, self.to_view(wheels))
+        """The trains' wheels at their start (one colour per train when there are several), or the
+        points given to :meth:`show_wheels`."""
+        trains = self.model_geometry.trains
+        if self._wheel_points is not None or len(trains) < 2:
+            wheels = self.model_geometry.wheels if self._wheel_points is None else self._wheel_points
+            self.wheels_item.setData(pos=self.to_view(wheels), brush=_WHEEL_BRUSH)
+            return
+        brushes = [pg.mkBrush(color(k)) for k, points in enumerate(trains) for _ in range(len(points))]
+        self.wheels_item.setData(pos=self.to_view(self.model_geometry.wheels), brush=brushes)
 
     def _draw_deformed(self) -> None:
         g = self.model_geometry
@@ -424,7 +514,7 @@ class ModelView(QWidget):
     def show_wheels(self, points: np.ndarray | None) -> None:
         """Draw wheels at ``points`` (n, 3): global xyz, m; instead of the train's start position.
 
-        None goes back to drawing the first analysis's train at its start position.
+        None goes back to drawing the first analysis's trains at their start positions.
         """
         self._wheel_points = None if points is None else np.asarray(points, dtype=float).reshape(-1, 3)
         self._draw_wheels()

@@ -3,7 +3,8 @@
 :class:`ResultsView` shows the :class:`~projects.results_io.ResultsFile` that
 :class:`ui.run_worker.RunController` holds (after a run, or opened beside the project) in tabs:
 
-* **Contact forces λ** — one curve per wheel picked in a checkable list grouped by car; λ in kN,
+* **Contact forces λ** — one curve per wheel picked in a checkable list grouped by car (by train
+  and car when the run had several trains: ``train_names``, ``wheel_train``); λ in kN,
   compression positive (down on the bridge, up on the wheel), at the half steps t_{n+½}; the
   static-stage λ of each wheel as a dashed line in its colour; ✕ markers at every half step where
   λ < 0 (contact tension: the no-separation model is invalid from there on).
@@ -448,20 +449,24 @@ class ResultsView(QWidget):
         self.wheel_tree.blockSignals(True)
         self.wheel_tree.clear()
         if rf is not None:
-            cars: dict[int, QTreeWidgetItem] = {}
+            names = tuple(getattr(rf, "train_names", ()))  # one train: no names, every wheel on train 0
+            wheel_train = getattr(rf, "wheel_train", None)
+            cars: dict[tuple[int, int], QTreeWidgetItem] = {}
             for k, label in enumerate(rf.wheel_labels):
+                train = int(wheel_train[k]) if wheel_train is not None else 0
                 car = int(rf.wheel_car[k])
-                if car not in cars:
+                if (train, car) not in cars:
                     vehicle = rf.car_vehicle_ids[car] if car < len(rf.car_vehicle_ids) else ""
-                    item = QTreeWidgetItem([f"car {car + 1}" + (f" ({vehicle})" if vehicle else "")])
+                    train_name = f"{names[train]}: " if len(names) > 1 and train < len(names) else ""
+                    item = QTreeWidgetItem([f"{train_name}car {car + 1}" + (f" ({vehicle})" if vehicle else "")])
                     item.setFlags(item.flags() | Qt.ItemIsUserCheckable | Qt.ItemIsAutoTristate)
                     self.wheel_tree.addTopLevelItem(item)
-                    cars[car] = item
+                    cars[(train, car)] = item
                 child = QTreeWidgetItem([label])
                 child.setFlags(child.flags() | Qt.ItemIsUserCheckable)
                 child.setCheckState(0, Qt.Checked)
                 child.setData(0, Qt.UserRole, k)
-                cars[car].addChild(child)
+                cars[(train, car)].addChild(child)
             self.wheel_tree.expandAll()
         self.wheel_tree.blockSignals(False)
         for combo, ids in ((self.joint_combo, () if rf is None else rf.output_joint_ids),

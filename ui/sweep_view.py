@@ -15,7 +15,7 @@ its results (EN 1991-2 / EN 1990 A2 dynamic checks).
   key), the bridge variants (``sweep.variants``) and the sections (``sweep.sections``): small
   tables with one column per field of :data:`projects.catalogue.VARIANT` (id, mass factor,
   stiffness factor) and of :data:`projects.catalogue.SWEEP_SECTION` (member, end), generated from
-  them (:class:`_SweepRows`); Insert (or the context menu) adds a row, Delete on whole rows removes
+  them (:class:`_SweepRows`, a :class:`ui.list_rows.RowList`); Insert (or the context menu) adds a row, Delete on whole rows removes
   them; each edit one undo step setting the whole list (the last row deleted removes it), its
   cells tinted with the validator's messages;
 * workers (processes for the coupled runs; a run setting, not stored; default every core);
@@ -70,7 +70,6 @@ CSV (:meth:`projects.sweep.SweepResult.to_csv`, :func:`projects.checks.checks_to
 """
 from __future__ import annotations
 
-import copy
 import math
 import os
 from pathlib import Path
@@ -113,6 +112,7 @@ from solver.metrics import BRIDGE_METRICS, METRICS
 from .analysis_editor import placeholder
 from .columns import field_columns
 from .forms import MESSAGE_STYLE, ChoiceEdit, FormGrid, LazyRefresh, ValueEdit, set_fields
+from .list_rows import RowList, WholeList, new_id
 from .plots import PlotPanel, color
 from .report_pdf import write_pdf
 from .sweep_worker import SweepController
@@ -132,60 +132,9 @@ def _kmh(speed_m_s: float) -> float:
     return round(speed_m_s / KMH, _KMH_DIGITS)
 
 
-# ---- tables stored as one list ------------------------------------------------------------------------
-
-class _WholeList(RowsAdapter):
-    """Rows kept as one JSON list in the document (a top-level setting, a field of the sweep): every
-    edit is one command setting the whole list (:meth:`_store`), wrapped in a :class:`Macro` so that
-    edits of different cells stay separate undo steps. ``noun`` names a row in the undo texts;
-    :meth:`new_row` is what an inserted (or pasted-past-the-end) row starts as."""
-
-    can_insert = True
-    noun = "row"
-
-    def new_row(self, rows: list) -> dict:
-        return {"id": _new_id(rows, self.noun)}
-
-    def label(self, row: dict, r: int) -> str:
-        """How the undo texts name row ``r``: its id."""
-        return str(row.get("id"))
-
-    def _store(self, text: str, rows: list):
-        raise NotImplementedError
-
-    def set_values(self, project, edits):
-        rows = copy.deepcopy(self.rows(project))
-        for r, column, value in edits:
-            while r >= len(rows):
-                rows.append(self.new_row(rows))
-            if value is UNSET:
-                rows[r].pop(column.key, None)
-            else:
-                rows[r][column.key] = value
-        what = f"{edits[0][1].header} of {self.noun} {self.label(rows[edits[0][0]], edits[0][0])}" if len(edits) == 1 \
-            else f"{len(edits)} cells of the {self.noun}s"
-        return self._store(f"Set {what}", rows)
-
-    def insert(self, project, index, n):
-        rows = copy.deepcopy(self.rows(project))
-        for k in range(n):
-            rows.insert(index + k, self.new_row(rows))
-        return self._store(f"Insert {n} {self.noun}{'s' if n != 1 else ''}", rows)
-
-    def delete(self, project, rows):
-        gone = set(rows)
-        kept = [copy.deepcopy(row) for k, row in enumerate(self.rows(project)) if k not in gone]
-        return self._store(f"Delete {len(gone)} {self.noun}{'s' if len(gone) != 1 else ''}", kept)
-
-
-def _new_id(rows, noun: str) -> str:
-    used = {r.get("id") for r in rows}
-    return next(f"{noun} {k}" for k in range(1, len(rows) + 2) if f"{noun} {k}" not in used)
-
-
 # ---- the design-limits table ------------------------------------------------------------------------
 
-class LimitsRows(_WholeList):
+class LimitsRows(WholeList):
     """The top-level ``design_limits`` table: its rows, or the defaults of
     :func:`projects.checks.limits_of` (ids :func:`projects.checks.default_limit_ids`) while it is
     absent. Every edit is one :class:`SetSetting` of the whole list (the defaults become rows with
@@ -213,8 +162,8 @@ class LimitsRows(_WholeList):
     def is_default(project) -> bool:
         return project.data.get("design_limits") is None
 
-    def new_row(self, rows: list) -> dict:
-        return {"id": _new_id(rows, "limit"), "quantity": "deck_acceleration", "limit": 3.5}
+    def new_row(self, project, rows: list) -> dict:
+        return {"id": new_id(rows, "limit"), "quantity": "deck_acceleration", "limit": 3.5}
 
     def _store(self, text: str, rows: list) -> Macro:
         return Macro(text, [SetSetting("design_limits", rows)])
@@ -222,14 +171,12 @@ class LimitsRows(_WholeList):
 
 # ---- the lists of the sweep: bridge variants, sections ---------------------------------------------
 
-class _SweepRows(_WholeList):
+class _SweepRows(RowList):
     """A list field ``key`` of the view's analysis's ``sweep`` (a :class:`~projects.fields.ListOf`
     of objects in the catalogue's :data:`~projects.catalogue.SWEEP`): one column per field of its
-    items' spec, generated from it, a row named by the list's noun. Every edit is one command
-    setting the whole list (``sweep_command(key, value)`` of the view: it creates the sweep when
-    there is none), wrapped in a :class:`Macro` so that edits of different cells stay separate undo
-    steps; deleting the last row removes the list. A cell's tint and tooltip are the validator's
-    problem with it (path ``key``, ``(noun, row)``, field)."""
+    items' spec, generated from it, a row named by the list's noun (:class:`ui.list_rows.RowList`:
+    one undo step per edit, cells tinted with the validator's problems). ``sweep_command(key,
+    value)`` of the view stores it: it creates the sweep when there is none."""
 
     key = ""
 
@@ -237,33 +184,12 @@ class _SweepRows(_WholeList):
         super().__init_subclass__(**kwargs)
         check = SWEEP.fields[cls.key].check
         cls.noun = check.noun
+        cls.path = ("sweep", cls.key)
         cls.columns = tuple(column for key, field in check.item.spec.fields.items()
                             for column in field_columns(key, field))
 
-    def __init__(self, sweep, sweep_command):
-        self.sweep, self.sweep_command = sweep, sweep_command
-
-    def rows(self, project) -> list:
-        rows = (self.sweep() or {}).get(self.key)
-        return rows if isinstance(rows, list) else []
-
-    def row_id(self, project, r: int):
-        return None
-
-    def problems(self, controller, r):
-        """{field: message} of the validator's problems inside row ``r`` (a problem of the whole
-        row on the first column)."""
-        out = {}
-        for p in controller.problems:
-            path = tuple(p.path)
-            if p.table == "analyses" and p.field == "sweep" and path[:2] == (self.key, (self.noun, r)):
-                key = path[2] if len(path) > 2 and isinstance(path[2], str) else self.columns[0].key
-                out[key] = "\n".join(filter(None, (out.get(key), p.message)))
-        return out
-
-    def _store(self, text: str, rows: list):
-        command = self.sweep_command(self.key, rows or UNSET)
-        return None if command is None else Macro(text, [command])
+    def __init__(self, row, sweep_command):
+        super().__init__(row, lambda value: sweep_command(self.key, value))
 
 
 class VariantsRows(_SweepRows):
@@ -278,12 +204,8 @@ class SectionsRows(_SweepRows):
 
     key = "sections"
 
-    def new_row(self, rows: list) -> dict:
+    def new_row(self, project, rows: list) -> dict:
         return {"end": SWEEP_SECTION.fields["end"].check.choices[0]}
-
-    def label(self, row: dict, r: int) -> str:
-        """Sections have no id: their number ("section 2", as the validator's messages say)."""
-        return str(r + 1)
 
 
 class _ListRows(RowsAdapter):
@@ -520,12 +442,12 @@ class SweepView(LazyRefresh, QWidget):
         self.damping.setToolTip(damping.tip)
         self.damping.committed.connect(self._edit_damping)
         self.form.add(damping.header.lower(), self.damping)
-        self.variants_model = TableModel(self.controller, VariantsRows(self._sweep, self._sweep_command), self)
+        self.variants_model = TableModel(self.controller, VariantsRows(self._row, self._sweep_command), self)
         self.variants_table = TableView(self.variants_model)
         self.variants_table.setMaximumHeight(140)
         self.variants_table.setToolTip(SWEEP.fields["variants"].tip)
         self.form.add("variants", self.variants_table)
-        self.sections_model = TableModel(self.controller, SectionsRows(self._sweep, self._sweep_command), self)
+        self.sections_model = TableModel(self.controller, SectionsRows(self._row, self._sweep_command), self)
         self.sections_table = TableView(self.sections_model)
         self.sections_table.setMaximumHeight(140)
         self.sections_table.setToolTip(SWEEP.fields["sections"].tip + " (Insert adds a row; select rows and press "
