@@ -52,7 +52,7 @@ from solver.errors import SolverError
 
 from .forms import MESSAGE_STYLE, ChoiceEdit, FormGrid, LazyRefresh, RowEditor, ValueEdit, set_fields
 from .list_rows import RowList
-from .scenario_preview import ScenarioPreview, scenario_of
+from .scenario_preview import DIRECTION_SIGNS, ScenarioPreview, scenario_of
 from .table_model import Column, TableModel, TableView
 
 TABLE = "analyses"
@@ -78,8 +78,6 @@ OTHER_TRAINS = "other_trains"
 #: sweep view edits, nor the other trains), the ``bridge`` object's entries in the place of ``bridge``.
 FORM_FIELDS = {k: f for key, field in ANALYSIS.fields.items() if key not in ("id", "sweep", OTHER_TRAINS)
                for k, f in (BRIDGE.fields.items() if key == "bridge" else [(key, field)])}
-#: The project's names of the directions of travel, the default first.
-DIRECTIONS = ("forward", "backward")
 
 
 def placeholder(field) -> str:
@@ -120,7 +118,7 @@ class OtherTrainsRows(RowList):
     columns = (
         Column("train", "Train", kind="text", tip="the id of a train"),
         Column("track", "Track", kind="text", tip="the id of the track it runs on"),
-        Column("direction", "Direction", kind="choice", optional=True, choices=DIRECTIONS,
+        Column("direction", "Direction", kind="choice", optional=True, choices=tuple(DIRECTION_SIGNS),
                tip="forward: along the track's s (default); backward: against it, from s = L"),
         Column("start", "Start", "m", optional=True,
                tip="track coordinate of the front wheel at t = 0; empty: from the entry time, or two track "

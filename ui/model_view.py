@@ -64,6 +64,7 @@ from solver.motion import SpeedTable
 from solver.scenario import TrainRun, resolve_path
 
 from .plots import color
+from .scenario_preview import DIRECTION_SIGNS
 
 _S2, _S6 = math.sqrt(2.0), math.sqrt(6.0)
 #: Name → (2, 3) matrix taking global xyz (m) to the view's data coordinates (m).
@@ -94,8 +95,6 @@ _WHEEL_BRUSH = pg.mkBrush(0, 0, 0)
 DRAWN_TABLES = ("joints", "members", "rigid_links", "springs", "tracks", "trains", "vehicles", "speed_profiles")
 TRAIN_FIELDS = frozenset({"train", "track", "start", "direction", "entry_time", "speed", "acceleration", "v_min",
                           "v_max", "speed_profile", "other_trains"})
-#: The project's directions of travel → the solver's (:data:`solver.scenario.DIRECTIONS`).
-DIRECTION_SIGNS = {"forward": 1, "backward": -1}
 #: The id of the one analysis row of the document :func:`train_wheel_points` hands
 #: :func:`projects.track_pick.start_wheel_points` for each train.
 _PLACED = "placed train"

@@ -15,9 +15,9 @@ its results (EN 1991-2 / EN 1990 A2 dynamic checks).
   key), the bridge variants (``sweep.variants``) and the sections (``sweep.sections``): small
   tables with one column per field of :data:`projects.catalogue.VARIANT` (id, mass factor,
   stiffness factor) and of :data:`projects.catalogue.SWEEP_SECTION` (member, end), generated from
-  them (:class:`_SweepRows`, a :class:`ui.list_rows.RowList`); Insert (or the context menu) adds a row, Delete on whole rows removes
-  them; each edit one undo step setting the whole list (the last row deleted removes it), its
-  cells tinted with the validator's messages;
+  them (:class:`_SweepRows`, a :class:`ui.list_rows.RowList`); Insert (or the context menu) adds a
+  row, Delete on whole rows removes them; each edit one undo step setting the whole list (the last
+  row deleted removes it), its cells tinted with the validator's messages;
 * workers (processes for the coupled runs; a run setting, not stored; default every core);
 * the line speed (top-level ``line_speed``, km/h; empty removes it), then the assessment settings
   (top-level ``assessment``: one entry per field of :data:`projects.catalogue.ASSESSMENT`, generated

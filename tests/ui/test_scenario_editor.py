@@ -30,9 +30,9 @@ from solver.scenario import TrainRun, resolve_path
 from ui import analysis_editor
 from ui.analysis_editor import AnalysisEditor
 from ui.document import DocumentController
-from ui.model_view import DIRECTION_SIGNS, ModelView, train_wheel_points
+from ui.model_view import ModelView, train_wheel_points
 from ui.results_view import ResultsView
-from ui.scenario_preview import front_positions, scenario_of
+from ui.scenario_preview import DIRECTION_SIGNS, front_positions, scenario_of
 
 from .test_run_worker import make_run, run_and_wait  # noqa: F401 - make_run is a fixture
 
@@ -74,8 +74,9 @@ def _compile_scenario(project, analysis_id, problems=None):
     items = row.pop("other_trains", [])
     compiled = compile_analysis(Project(data), analysis_id, [])
     a = compiled.analysis
-    others = tuple(TrainRun(a.train, a.track, item["speed"], direction=DIRECTION_SIGNS[item.get("direction", "forward")],
-                            start=item.get("start"), name=f"other {k + 1}") for k, item in enumerate(items))
+    others = tuple(TrainRun(a.train, a.track, item["speed"], start=item.get("start"), name=f"other {k + 1}",
+                            direction=DIRECTION_SIGNS[item.get("direction", "forward")])
+                   for k, item in enumerate(items))
     return dataclasses.replace(compiled, analysis=dataclasses.replace(a, other_trains=others))
 
 
