@@ -32,19 +32,20 @@ TRACK_END_COLOR = "#7f7f7f"
 
 
 def scenario_of(analysis, plan) -> tuple[tuple, tuple, tuple]:
-    """(runs, paths, track geometries) of a compiled analysis and its plan
-    (:func:`solver.integrator.plan`): the plan's ``runs`` and ``paths`` when it has them, else
-    ``analysis.runs()`` resolved on their tracks. Raises SolverError for a track that does not
-    resolve."""
-    runs = getattr(plan, "runs", None) or analysis.runs()
-    geometries: dict = {}
-    for run in runs:
-        if run.track not in geometries:
-            geometries[run.track] = plan.geometry if run.track == analysis.track else \
-                resolve_track(analysis.structure, run.track)
-    tracks = tuple(geometries[run.track] for run in runs)
+    """(runs, paths, track geometries, one per run) of a compiled analysis and its plan
+    (:func:`solver.integrator.plan`): the plan's ``runs``, ``paths`` and ``geometries`` when it has
+    them, else ``analysis.runs()`` resolved on their tracks (the plan's ``geometry`` for the first
+    train's). Raises SolverError for a track that does not resolve."""
+    runs = tuple(getattr(plan, "runs", None) or analysis.runs())
+    tracks = getattr(plan, "geometries", None)
+    if tracks is None:
+        resolved = {analysis.track: plan.geometry}
+        for run in runs:
+            if run.track not in resolved:
+                resolved[run.track] = resolve_track(analysis.structure, run.track)
+        tracks = tuple(resolved[run.track] for run in runs)
     paths = getattr(plan, "paths", None) or tuple(resolve_path(run, g.s_joint) for run, g in zip(runs, tracks))
-    return tuple(runs), tuple(paths), tracks
+    return runs, tuple(paths), tuple(tracks)
 
 
 def front_positions(paths, duration: float, n: int = PREVIEW_SAMPLES) -> tuple[np.ndarray, np.ndarray]:
