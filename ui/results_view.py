@@ -3,8 +3,8 @@
 :class:`ResultsView` shows the :class:`~projects.results_io.ResultsFile` that
 :class:`ui.run_worker.RunController` holds (after a run, or opened beside the project) in tabs:
 
-* **Contact forces λ** — one curve per wheel picked in a checkable list grouped by car (by train
-  and car when the run had several trains: ``train_names``, ``wheel_train``); λ in kN,
+* **Contact forces λ** — one curve per wheel picked in a checkable list grouped by car (named
+  "train: car k", numbered within its train, when the run had several: :func:`car_names`); λ in kN,
   compression positive (down on the bridge, up on the wheel), at the half steps t_{n+½}; the
   static-stage λ of each wheel as a dashed line in its colour; ✕ markers at every half step where
   λ < 0 (contact tension: the no-separation model is invalid from there on).
@@ -12,7 +12,7 @@
   rad/s²) of one output joint and component (picked here, or by selecting the joint in the model
   view or a spreadsheet: ``controller.selectionChanged``).
 * **Vehicle** — car-body bounce (mm, up positive), pitch (mrad, nose-up positive) and body
-  acceleration (m/s²) of every car with a body.
+  acceleration (m/s²) of every car with a body, one curve per car named as in the wheel list.
 * **Forces** — support reactions (kN, kN·m; the force the support exerts on the structure, global
   axes) of all supports for one component, and the local end forces of one output member.
 * **Envelopes** — maximum and minimum displacement and acceleration of every track joint against
@@ -196,6 +196,23 @@ def _peak_rows(rf: ResultsFile) -> list[dict]:
         rows.append({"quantity": "contact tension (first)", "value": _round(c.lam / 1e3), "unit": "kN",
                      "where": f"{c.wheel_label}, s = {c.position:.3f} m", "when": _round(c.time)})
     return rows
+
+
+def car_names(rf: ResultsFile) -> dict[int, str]:
+    """How the views name each car with wheels, by its index (``wheel_car``: the cars of all trains
+    numbered together, the first train's first): "car 2" for a run of one train; for several
+    (``train_names``, ``wheel_train``) the train's name and the car's number within it,
+    "train 2: car 1"."""
+    names = tuple(getattr(rf, "train_names", ()))
+    wheel_train = getattr(rf, "wheel_train", None)
+    cars = [int(c) for c in rf.wheel_car]
+    if wheel_train is None or len(names) < 2:
+        return {c: f"car {c + 1}" for c in cars}
+    trains = [int(t) for t in wheel_train]
+    first: dict[int, int] = {}
+    for t, c in zip(trains, cars):
+        first[t] = min(first.get(t, c), c)
+    return {c: f"{names[t]}: car {c - first[t] + 1}" for t, c in zip(trains, cars)}
 
 
 def _body_dofs(rf: ResultsFile, which: str) -> list[int]:
@@ -449,24 +466,21 @@ class ResultsView(QWidget):
         self.wheel_tree.blockSignals(True)
         self.wheel_tree.clear()
         if rf is not None:
-            names = tuple(getattr(rf, "train_names", ()))  # one train: no names, every wheel on train 0
-            wheel_train = getattr(rf, "wheel_train", None)
-            cars: dict[tuple[int, int], QTreeWidgetItem] = {}
+            names = car_names(rf)
+            cars: dict[int, QTreeWidgetItem] = {}
             for k, label in enumerate(rf.wheel_labels):
-                train = int(wheel_train[k]) if wheel_train is not None else 0
                 car = int(rf.wheel_car[k])
-                if (train, car) not in cars:
+                if car not in cars:
                     vehicle = rf.car_vehicle_ids[car] if car < len(rf.car_vehicle_ids) else ""
-                    train_name = f"{names[train]}: " if len(names) > 1 and train < len(names) else ""
-                    item = QTreeWidgetItem([f"{train_name}car {car + 1}" + (f" ({vehicle})" if vehicle else "")])
+                    item = QTreeWidgetItem([names[car] + (f" ({vehicle})" if vehicle else "")])
                     item.setFlags(item.flags() | Qt.ItemIsUserCheckable | Qt.ItemIsAutoTristate)
                     self.wheel_tree.addTopLevelItem(item)
-                    cars[(train, car)] = item
+                    cars[car] = item
                 child = QTreeWidgetItem([label])
                 child.setFlags(child.flags() | Qt.ItemIsUserCheckable)
                 child.setCheckState(0, Qt.Checked)
                 child.setData(0, Qt.UserRole, k)
-                cars[(train, car)].addChild(child)
+                cars[car].addChild(child)
             self.wheel_tree.expandAll()
         self.wheel_tree.blockSignals(False)
         for combo, ids in ((self.joint_combo, () if rf is None else rf.output_joint_ids),
@@ -587,13 +601,15 @@ class ResultsView(QWidget):
         if rf is None:
             return
         relative = self.relative.isChecked()
+        names = car_names(rf)
         for name, which, data, time, factor in (
                 ("vehicle_bounce", "z", rf.vehicle_u, rf.t, 1e3), ("vehicle_pitch", "pitch", rf.vehicle_u, rf.t, 1e3),
                 ("vehicle_acceleration", "z", rf.vehicle_a, rf.t_half, 1.0)):
             panel = self.plots[name]
             for k in _body_dofs(rf, which):
                 y = data[:, k] - (rf.static_vehicle_u[k] if relative and data is rf.vehicle_u else 0.0)
-                panel.add_curve(f"car {rf.vehicle_car[k] + 1}", time, factor * y)
+                car = int(rf.vehicle_car[k])
+                panel.add_curve(names.get(car, f"car {car + 1}"), time, factor * y)
 
     def _plot_forces(self) -> None:
         rf = self.results

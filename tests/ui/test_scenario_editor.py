@@ -276,32 +276,35 @@ def test_the_model_view_places_a_train_by_its_entry_time_and_redraws_on_edits(sc
 # ---- the results view --------------------------------------------------------------------------------------
 
 class _TwoTrains:
-    """A results file as one with two trains will read: its wheels split between two trains
-    (``wheel_train``, ``train_names``), each with cars numbered from 0."""
+    """A results file as one of two trains reads (solver.results.Results on main): the paper run's
+    two cars as two trains of one car each (``train_names``, ``wheel_train``; ``wheel_car`` and
+    ``vehicle_car`` number the cars of all trains together)."""
 
     def __init__(self, rf):
         self._rf = rf
-        n = len(rf.wheel_labels)
-        self.train_names = ("train 1", "train 2")
-        self.wheel_train = np.repeat([0, 1], [n // 2, n - n // 2])
-        self.wheel_car = np.zeros(n, dtype=int)
+        self.train_names = ("ICE", "TGV")
+        self.wheel_train = np.asarray(rf.wheel_car)
 
     def __getattr__(self, name):
         return getattr(self._rf, name)
 
 
-def test_the_wheel_list_groups_by_train_and_car(qtbot, controller_for, make_run):  # noqa: F811
-    """With several trains the wheel list has one group per (train, car), named by the train; a
-    single-train results file keeps its groups by car."""
+def test_cars_are_named_by_their_train(qtbot, controller_for, make_run):  # noqa: F811 - a fixture
+    """With several trains each car of the wheel list and each vehicle curve is named by its train
+    and numbered within it; a single-train run keeps "car k"."""
     c = controller_for("paper-two-span")
     run = make_run(c)
     view = ResultsView(c, run)
     qtbot.addWidget(view)
     rf = run_and_wait(qtbot, run)
-    assert view.wheel_tree.topLevelItemCount() == 2
-    view.set_results(_TwoTrains(rf))
     tree = view.wheel_tree
-    names = [tree.topLevelItem(i).text(0) for i in range(tree.topLevelItemCount())]
-    assert len(names) == 2 and names[0].startswith("train 1: car 1") and names[1].startswith("train 2: car 1")
+
+    def groups():
+        return [tree.topLevelItem(i).text(0) for i in range(tree.topLevelItemCount())]
+
+    assert [g.split(" (")[0] for g in groups()] == ["car 1", "car 2"]
+    view.set_results(_TwoTrains(rf))
+    assert [g.split(" (")[0] for g in groups()] == ["ICE: car 1", "TGV: car 1"]
     assert [tree.topLevelItem(i).childCount() for i in range(2)] == [4, 4]
     assert view.checked_wheels() == list(range(8))
+    assert [curve.name for curve in view.panel("vehicle_bounce").curves()] == ["ICE: car 1", "TGV: car 1"]
