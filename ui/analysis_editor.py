@@ -52,7 +52,8 @@ from solver.errors import SolverError
 
 from .forms import MESSAGE_STYLE, ChoiceEdit, FormGrid, LazyRefresh, RowEditor, ValueEdit, set_fields
 from .list_rows import RowList
-from .scenario_preview import DIRECTION_SIGNS, ScenarioPreview, scenario_of
+from .scenario import DIRECTION_SIGNS
+from .scenario_preview import ScenarioPreview, scenario_of
 from .table_model import Column, TableModel, TableView
 
 TABLE = "analyses"

@@ -64,7 +64,7 @@ from solver.motion import SpeedTable
 from solver.scenario import TrainRun, resolve_path
 
 from .plots import color
-from .scenario_preview import DIRECTION_SIGNS
+from .scenario import DIRECTION_SIGNS, analysis_trains
 
 _S2, _S6 = math.sqrt(2.0), math.sqrt(6.0)
 #: Name → (2, 3) matrix taking global xyz (m) to the view's data coordinates (m).
@@ -164,11 +164,9 @@ def train_wheel_points(index: ModelIndex, analysis_id=None) -> list[np.ndarray]:
     row = rows[0] if analysis_id is None and rows else next((r for r in rows if r.get("id") == analysis_id), None)
     if row is None:
         return []
-    others = row.get("other_trains")
-    trains = [row, *(t for t in others if isinstance(t, dict))] if isinstance(others, list) else [row]
     tracks = {r.get("id"): r for r in project.table("tracks") if isinstance(r, dict)}
     out = []
-    for train in trains:
+    for train in analysis_trains(row):
         track = tracks.get(train.get("track")) if isinstance(train.get("track"), (str, int)) else None
         line = track_line(index, track.get("members")) if track else None
         placed = _run_start(project, train, line.s_joint) if line is not None and len(line.s_joint) > 1 else None

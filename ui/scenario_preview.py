@@ -7,8 +7,7 @@ track cross, they meet. A train running backward (against s) has a falling curve
 
 Nothing here moves a train: the positions are the solver's own (:class:`solver.scenario.RunPath`,
 the plan's ``paths`` when it has them, else :func:`solver.scenario.resolve_path` of each run on its
-resolved track). :data:`DIRECTION_SIGNS` maps the project's names of the directions of travel to
-the solver's signs, for the editors and the model view.
+resolved track).
 """
 from __future__ import annotations
 
@@ -19,11 +18,7 @@ from solver.track import resolve_track
 
 from .plots import PlotPanel, color
 
-__all__ = ["ScenarioPreview", "scenario_of", "front_positions", "DIRECTION_SIGNS", "PREVIEW_SAMPLES"]
-
-#: The project's directions of travel (the default first) → the solver's signs
-#: (:data:`solver.scenario.DIRECTIONS`: +1 along the track's s, −1 against it).
-DIRECTION_SIGNS = {"forward": 1, "backward": -1}
+__all__ = ["ScenarioPreview", "scenario_of", "front_positions", "PREVIEW_SAMPLES"]
 
 #: Times sampled over the duration (the motion is piecewise quadratic: smooth at this many).
 PREVIEW_SAMPLES = 201

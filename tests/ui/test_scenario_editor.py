@@ -32,7 +32,8 @@ from ui.analysis_editor import AnalysisEditor
 from ui.document import DocumentController
 from ui.model_view import ModelView, train_wheel_points
 from ui.results_view import ResultsView
-from ui.scenario_preview import DIRECTION_SIGNS, front_positions, scenario_of
+from ui.scenario import DIRECTION_SIGNS
+from ui.scenario_preview import front_positions, scenario_of
 
 from .test_run_worker import make_run, run_and_wait  # noqa: F401 - make_run is a fixture
 
