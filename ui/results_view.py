@@ -27,7 +27,8 @@ All time plots share one time range (:func:`ui.plots.link_x_ranges`): zooming on
 
 Animation: the slider and the play button set the time t (s); every time plot shows a cursor line
 there and ``timeChanged(t)`` is emitted. The main window passes :meth:`ResultsView.frame_at` to the
-model view (``show_deformed(u, deformation_scale())``, ``show_wheels(points)``).
+model view (``show_deformed(u, deformation_scale())``, ``show_wheels(points)``); with several trains
+each train's wheels are on its own track (:meth:`TrackLine.of_trains`, ``wheel_train``).
 
 The deflected shape in :meth:`frame_at`: results hold histories of the output joints only (plus
 the full static state and the envelopes). GUI runs add every deck joint — the track's joints — to
@@ -70,6 +71,7 @@ from projects.results_io import COMPONENTS, ResultsFile
 from projects.summary import VERTICAL, summarise
 
 from .plots import PlotPanel, color, link_x_ranges
+from .scenario import analysis_trains
 from .table_model import Column, RowsAdapter, TableModel, TableView
 
 __all__ = ["ResultsView", "TrackLine"]
@@ -107,17 +109,31 @@ class TrackLine:
 
     @classmethod
     def of(cls, rf: ResultsFile, project: Project | None = None) -> "TrackLine | None":
-        """The track of ``rf``'s analysis, read from the project stored in the results (else from
-        ``project``) by :func:`projects.track_pick.analysis_track_line`, as the solver orders it. The
-        track passed the solver's checks (connected, collinear) when the run compiled; None when the
-        project does not name the track, its members or joints as the results do."""
+        """The track of ``rf``'s analysis (its first train's): :meth:`of_trains`' first."""
+        return next(iter(cls.of_trains(rf, project)), None)
+
+    @classmethod
+    def of_trains(cls, rf: ResultsFile, project: Project | None = None) -> tuple["TrackLine | None", ...]:
+        """The track of each train of ``rf``'s analysis (:func:`ui.scenario.analysis_trains`: the
+        solver's order, as ``wheel_train`` counts), read from the project stored in the results (else
+        from ``project``) by :func:`projects.track_pick.track_line`, as the solver orders it. The tracks
+        passed the solver's checks (connected, collinear) when the run compiled; a train's is None when
+        the project does not name the track, its members or joints as the results do; () without the
+        analysis."""
         if rf.project_json is not None:
             project = Project(json.loads(rf.project_json))
-        line = None if project is None else track_pick.analysis_track_line(project, rf.analysis_id)
+        row = None if project is None else project.find("analyses", rf.analysis_id)
+        if row is None:
+            return ()
+        index = track_pick.ModelIndex(project)
         rows = {j: k for k, j in enumerate(rf.joint_ids)}
-        if line is None or any(j not in rows for j in line.joints):
-            return None
-        return cls(line, np.array([rows[j] for j in line.joints], int))
+        out = []
+        for train in analysis_trains(row):
+            track = project.find("tracks", train.get("track"))
+            line = track_pick.track_line(index, track.get("members")) if track else None
+            out.append(None if line is None or any(j not in rows for j in line.joints) else
+                       cls(line, np.array([rows[j] for j in line.joints], int)))
+        return tuple(out)
 
     @property
     def origin(self) -> np.ndarray:
@@ -252,7 +268,8 @@ class ResultsView(QWidget):
         self.setObjectName("resultsView")
         self.controller, self.run = controller, run_controller
         self.results: ResultsFile | None = None
-        self.track: TrackLine | None = None
+        self.track: TrackLine | None = None  # the first train's
+        self.train_tracks: tuple[TrackLine | None, ...] = ()  # each train's (TrackLine.of_trains)
         self.plots: dict[str, PlotPanel] = {}
 
         self.header = QLabel("No results: run an analysis (Analysis → Run).")
@@ -432,7 +449,8 @@ class ResultsView(QWidget):
         """Show ``rf`` (None: nothing)."""
         self.pause()
         self.results = rf
-        self.track = None if rf is None else TrackLine.of(rf, self.controller.project)
+        self.train_tracks = () if rf is None else TrackLine.of_trains(rf, self.controller.project)
+        self.track = next(iter(self.train_tracks), None)
         self.stale_banner.setVisible(rf is not None and self.run.stale)
         self._fill_choices()
         n = 0 if rf is None else len(rf.t) - 1
@@ -736,7 +754,7 @@ class ResultsView(QWidget):
         joints-table order; total (dead load included), or with ``relative`` the dynamic increment
         over the static state. Reconstructed from the output joints as the module docstring says.
         ``wheels`` (n_wheels + n_axles, 3): points (m) of the constrained wheels, then of the
-        moving-force axles, on the track line (None without track geometry), displaced by
+        moving-force axles, each on its train's track line (None without track geometry), displaced by
         ``wheel_scale`` × the deck's u interpolated at the wheel (pass the view's deformation scale so
         the train rides the drawn deck; 0: the undeformed line, zero off the deck). Both are None
         without results.
@@ -755,24 +773,40 @@ class ResultsView(QWidget):
         rows = np.array([rf.joint_ids.index(j) for j in rf.output_joint_ids], int)
         delta_out = at(rf.joint_u)[:, :3] - static[rows] if rows.size else np.zeros((0, 3))
         delta = np.zeros_like(static)
-        wheels = None
-        if self.track is not None:
-            track = self.track
+        tracks = {tuple(t.joints): t for t in self.train_tracks if t is not None}.values()  # each track once
+        known = {rf.joint_ids.index(j): np.zeros(3) for j in rf.reaction_joint_ids}
+        known.update(zip(rows.tolist(), delta_out))
+        for track in tracks:
             s_of = dict(zip(track.joints.tolist(), track.s_joint.tolist()))
-            known = {rf.joint_ids.index(j): np.zeros(3) for j in rf.reaction_joint_ids}
-            known.update(zip(rows.tolist(), delta_out))
             anchors = sorted((s_of[r], d) for r, d in known.items() if r in s_of)
             if anchors:
                 s_a = np.array([a[0] for a in anchors])
                 d_a = np.array([a[1] for a in anchors])
                 for c in range(3):
                     delta[track.joints, c] = np.interp(track.s_joint, s_a, d_a[:, c])
-            s_wheels = np.concatenate([at(rf.wheel_s), at(rf.axle_s)])
-            wheels = track.xyz(s_wheels)
         delta[rows] = delta_out
         u = delta if relative else static + delta
-        if wheel_scale and wheels is not None and len(track.joints):
-            on_deck = u[track.joints]
-            wheels = wheels + wheel_scale * np.column_stack(
-                [np.interp(s_wheels, track.s_joint, on_deck[:, c], left=0.0, right=0.0) for c in range(3)])
+        return u, self._wheels_at(at(rf.wheel_s), at(rf.axle_s), u, wheel_scale)
+
+    def _wheels_at(self, s_wheels: np.ndarray, s_axles: np.ndarray, u: np.ndarray, wheel_scale: float):
+        """(n_wheels + n_axles, 3) points (m) of wheels and axles at track coordinates ``s_wheels``,
+        ``s_axles``, each on its train's track (``wheel_train``, ``axle_train``; one train without
+        them), raised by ``wheel_scale`` × the deck's ``u`` at it (see :meth:`frame_at`); None when a
+        train's track is not known."""
+        rf = self.results
+        trains = np.concatenate([np.zeros(len(s), int) if r is None else np.asarray(r, int) for s, r in (
+            (s_wheels, getattr(rf, "wheel_train", None)), (s_axles, getattr(rf, "axle_train", None)))])
+        s = np.concatenate([s_wheels, s_axles])
+        if not self.train_tracks or any(r >= len(self.train_tracks) or self.train_tracks[r] is None
+                                        for r in set(trains.tolist())):
+            return None
+        wheels = np.zeros((len(s), 3))
+        for r in set(trains.tolist()):
+            track, on = self.train_tracks[r], trains == r
+            wheels[on] = track.xyz(s[on])
+            if wheel_scale and len(track.joints):
+                on_deck = u[track.joints]
+                wheels[on] += wheel_scale * np.column_stack(
+                    [np.interp(s[on], track.s_joint, on_deck[:, c], left=0.0, right=0.0) for c in range(3)])
+        return wheels
         return u, wheels

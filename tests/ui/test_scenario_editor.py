@@ -1,6 +1,6 @@
 """Traffic scenarios in the GUI (issue 12 item 3): the other-trains spreadsheet of the analysis
-editor, the preview of the trains' positions against time, the model view's trains and the
-results view's wheel list with several trains.
+editor, the preview of the trains' positions against time, the model view's trains, and the
+results view with several trains (cars named by train, each train animated on its own track).
 
 The project format of scenarios (``other_trains``, ``direction``, … in an analysis row, schema v3)
 is written straight into the document here. On this branch the validator does not know those
@@ -13,6 +13,7 @@ the validator gives a list item (``((noun, k), field)``).
 from __future__ import annotations
 
 import copy
+import json
 import dataclasses
 from types import SimpleNamespace
 
@@ -309,3 +310,28 @@ def test_cars_are_named_by_their_train(qtbot, controller_for, make_run):  # noqa
     assert [tree.topLevelItem(i).childCount() for i in range(2)] == [4, 4]
     assert view.checked_wheels() == list(range(8))
     assert [curve.name for curve in view.panel("vehicle_bounce").curves()] == ["ICE: car 1", "TGV: car 1"]
+
+
+def test_the_animation_puts_each_train_on_its_own_track(qtbot, controller_for, make_run):  # noqa: F811 - a fixture
+    """A run whose second train (the last four wheels) runs on a second track — the girder's members
+    the other way round, s measured from the far end — draws each wheel on its train's track line
+    at its own s (``frame_at``)."""
+    c = controller_for("paper-two-span")
+    run = make_run(c)
+    view = ResultsView(c, run)
+    qtbot.addWidget(view)
+    rf = run_and_wait(qtbot, run)
+    data = json.loads(rf.project_json)
+    girder = next(t for t in data["tracks"] if t["id"] == TRACK)
+    data["tracks"].append({"id": "back", "members": girder["members"][::-1]})
+    next(a for a in data["analyses"] if a["id"] == AID)["other_trains"] = [
+        {"train": TRAIN, "track": "back", "speed": 40.0}]
+    two = _TwoTrains(rf)
+    two.project_json = json.dumps(data)
+    view.set_results(two)
+    first, back = view.train_tracks
+    np.testing.assert_allclose(back.direction, -first.direction)
+    n = len(rf.t) // 2
+    _, wheels = view.frame_at(float(rf.t[n]))
+    np.testing.assert_allclose(wheels[:4], first.xyz(rf.wheel_s[n, :4]))
+    np.testing.assert_allclose(wheels[4:], back.xyz(rf.wheel_s[n, 4:]))
