@@ -426,7 +426,7 @@ class MainWindow(QMainWindow):
         if u is not None and len(u) != len(self.controller.project.table("joints")):
             u = None  # stale results of a model with other joints: no deflected shape to draw
         self.model_view.show_deformed(u, scale)
-        self.model_view.show_wheels(wheels)
+        self.model_view.show_wheels(wheels, self.results_view.point_trains())
 
     # ---- closing and screenshots ----------------------------------------------------------------
     def closeEvent(self, event):  # noqa: N802 - Qt

@@ -194,7 +194,8 @@ class ModelGeometry:
     tracks : track id → member indices (drawable members, in track order);
     track_lines : track id → :class:`projects.track_pick.TrackLine` for connected tracks;
     trains : the first analysis's trains' wheels at t = 0, one (n, 3) array (m) per train
-    (:func:`train_wheel_points`); wheels : all of them, (n, 3) m (maybe none);
+    (:func:`train_wheel_points`); wheels : all of them, (n, 3) m (maybe none), and wheel_trains (n,)
+    the train of each;
     index : the :class:`projects.track_pick.ModelIndex` all this was read from (for track picks).
     """
 
@@ -237,6 +238,7 @@ class ModelGeometry:
                 self.track_lines[tid] = line
         self.trains = train_wheel_points(index)
         self.wheels = np.vstack([np.zeros((0, 3)), *self.trains])
+        self.wheel_trains = np.repeat(np.arange(len(self.trains)), [len(t) for t in self.trains])
 
     def _joint(self, jid):
         return self.joint_index.get(jid) if isinstance(jid, (str, int)) else None
@@ -302,6 +304,7 @@ class ModelView(QWidget):
         self._drawing = False
         self._deformed: tuple[np.ndarray, float] | None = None
         self._wheel_points: np.ndarray | None = None
+        self._wheel_trains: np.ndarray | None = None
         self._fit_pending = False
         self._xy = np.zeros((0, 2))  # joints in view coordinates (m), as drawn
 
@@ -433,15 +436,14 @@ class ModelView(QWidget):
             self.track_arrows[tid] = arrow
 
     def _draw_wheels(self) -> None:
-        """The trains' wheels at their start (one colour per train when there are several), or the
-        points given to :meth:`show_wheels`."""
-        trains = self.model_geometry.trains
-        if self._wheel_points is not None or len(trains) < 2:
-            wheels = self.model_geometry.wheels if self._wheel_points is None else self._wheel_points
-            self.wheels_item.setData(pos=self.to_view(wheels), brush=_WHEEL_BRUSH)
-            return
-        brushes = [pg.mkBrush(color(k)) for k, points in enumerate(trains) for _ in range(len(points))]
-        self.wheels_item.setData(pos=self.to_view(self.model_geometry.wheels), brush=brushes)
+        """The trains' wheels at their start, or the points given to :meth:`show_wheels`: black, or
+        one palette colour per train when they are of several."""
+        g = self.model_geometry
+        wheels, trains = (g.wheels, g.wheel_trains) if self._wheel_points is None else \
+            (self._wheel_points, self._wheel_trains)
+        several = trains is not None and len(set(trains.tolist())) > 1
+        self.wheels_item.setData(pos=self.to_view(wheels),
+                                 brush=[pg.mkBrush(color(k)) for k in trains.tolist()] if several else _WHEEL_BRUSH)
 
     def _draw_deformed(self) -> None:
         g = self.model_geometry
@@ -487,7 +489,7 @@ class ModelView(QWidget):
     def _document_replaced(self) -> None:
         self.cancel_track()
         self._deformed = None
-        self._wheel_points = None
+        self._wheel_points = self._wheel_trains = None
         self._fit_pending = True
 
     # ---- results overlay ----------------------------------------------------------------------
@@ -508,12 +510,14 @@ class ModelView(QWidget):
             self._deformed = (u, float(scale))
         self._draw_deformed()
 
-    def show_wheels(self, points: np.ndarray | None) -> None:
-        """Draw wheels at ``points`` (n, 3): global xyz, m; instead of the train's start position.
+    def show_wheels(self, points: np.ndarray | None, trains: np.ndarray | None = None) -> None:
+        """Draw wheels at ``points`` (n, 3): global xyz, m; instead of the trains' start positions;
+        ``trains`` (n,): the train of each (index; None: one train), for their colours.
 
         None goes back to drawing the first analysis's trains at their start positions.
         """
         self._wheel_points = None if points is None else np.asarray(points, dtype=float).reshape(-1, 3)
+        self._wheel_trains = None if points is None or trains is None else np.asarray(trains, dtype=int)
         self._draw_wheels()
 
     # ---- picking ------------------------------------------------------------------------------

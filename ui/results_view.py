@@ -788,14 +788,22 @@ class ResultsView(QWidget):
         u = delta if relative else static + delta
         return u, self._wheels_at(at(rf.wheel_s), at(rf.axle_s), u, wheel_scale)
 
+    def point_trains(self) -> np.ndarray | None:
+        """(n_wheels + n_axles,) the train (index into ``train_names``) of each point of
+        :meth:`frame_at`'s wheels: ``wheel_train`` then ``axle_train`` (all 0 for a run of one train);
+        None without results."""
+        rf = self.results
+        if rf is None:
+            return None
+        return np.concatenate([np.zeros(len(labels), int) if r is None else np.asarray(r, int) for labels, r in (
+            (rf.wheel_labels, getattr(rf, "wheel_train", None)), (rf.axle_labels, getattr(rf, "axle_train", None)))])
+
     def _wheels_at(self, s_wheels: np.ndarray, s_axles: np.ndarray, u: np.ndarray, wheel_scale: float):
         """(n_wheels + n_axles, 3) points (m) of wheels and axles at track coordinates ``s_wheels``,
         ``s_axles``, each on its train's track (``wheel_train``, ``axle_train``; one train without
         them), raised by ``wheel_scale`` × the deck's ``u`` at it (see :meth:`frame_at`); None when a
         train's track is not known."""
-        rf = self.results
-        trains = np.concatenate([np.zeros(len(s), int) if r is None else np.asarray(r, int) for s, r in (
-            (s_wheels, getattr(rf, "wheel_train", None)), (s_axles, getattr(rf, "axle_train", None)))])
+        trains = self.point_trains()
         s = np.concatenate([s_wheels, s_axles])
         if not self.train_tracks or any(r >= len(self.train_tracks) or self.train_tracks[r] is None
                                         for r in set(trains.tolist())):

@@ -335,3 +335,20 @@ def test_the_animation_puts_each_train_on_its_own_track(qtbot, controller_for, m
     _, wheels = view.frame_at(float(rf.t[n]))
     np.testing.assert_allclose(wheels[:4], first.xyz(rf.wheel_s[n, :4]))
     np.testing.assert_allclose(wheels[4:], back.xyz(rf.wheel_s[n, 4:]))
+    np.testing.assert_array_equal(view.point_trains(), [0, 0, 0, 0, 1, 1, 1, 1])
+
+
+def test_wheels_shown_from_results_are_coloured_by_train(scenario, qtbot):
+    """show_wheels with the trains of the points colours them by train, as the start positions are;
+    without trains (one train) they are black; None goes back to the start positions."""
+    controller, _ = scenario
+    view = ModelView(controller)
+    qtbot.addWidget(view)
+    points = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [5.0, 0.0, 0.0]])
+    view.show_wheels(points, [0, 0, 1])
+    assert len({b.color().name() for b in view.wheels_item.data["brush"]}) == 2
+    view.show_wheels(points)  # one brush for every point: the item's own
+    assert view.wheels_item.opts["brush"].color().name() == "#000000"
+    assert all(b is None for b in view.wheels_item.data["brush"])
+    view.show_wheels(None)
+    assert len(view.wheels_item.data) == 16
