@@ -119,7 +119,7 @@ def _scatter(symbol: str, size: float, brush, z: float, pen=None) -> pg.ScatterP
     return item
 
 
-def _speed_table(project: Project, profile_id) -> SpeedTable | None:
+def _speed_table(project: Project, profile_id) -> SpeedTable:
     """The speed profile row ``profile_id`` as a solver table (KeyError: there is none such)."""
     rows = project.data.get("speed_profiles")
     row = next((r for r in rows if isinstance(r, dict) and r.get("id") == profile_id), None) \

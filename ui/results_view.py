@@ -108,11 +108,6 @@ class TrackLine:
     joints: np.ndarray
 
     @classmethod
-    def of(cls, rf: ResultsFile, project: Project | None = None) -> "TrackLine | None":
-        """The track of ``rf``'s analysis (its first train's): :meth:`of_trains`' first."""
-        return next(iter(cls.of_trains(rf, project)), None)
-
-    @classmethod
     def of_trains(cls, rf: ResultsFile, project: Project | None = None) -> tuple["TrackLine | None", ...]:
         """The track of each train of ``rf``'s analysis (:func:`ui.scenario.analysis_trains`: the
         solver's order, as ``wheel_train`` counts), read from the project stored in the results (else
