@@ -224,29 +224,42 @@ def _line_of(index: ModelIndex, analysis: dict) -> TrackLine | None:
     return track_line(index, track.get("members")) if track else None
 
 
-def start_wheel_points(project: Project | ModelIndex, analysis_id=None) -> np.ndarray:
-    """Global xyz (n, 3, m) of the wheels and moving-force axles of an analysis's trains at t = 0.
+def analysis_trains(row: dict) -> list[dict]:
+    """The trains of analysis ``row`` in the solver's order (:meth:`solver.analysis.Analysis.runs`,
+    the results' ``train_names`` and ``wheel_train``): the row itself (its own ``train``, ``track``,
+    ``start``, ``direction`` …), then each object of its ``other_trains`` (anything else in that
+    list is left out: the validator reports it)."""
+    others = row.get("other_trains")
+    return [row, *(t for t in others if isinstance(t, dict))] if isinstance(others, list) else [row]
 
-    The analysis is ``analysis_id`` or the first one; its trains are its own and its
-    ``other_trains``, each on its track. The cars are built by the compiler's own template
-    expansion (``projects.compile.vehicle_of``) and placed by :meth:`solver.Train.from_cars`; the
-    front wheel stands where :func:`solver.scenario.resolve_path` puts it at t = 0 (the ``start``,
-    the position an ``entry_time`` gives, or two track elements before the entry joint, in the
-    train's ``direction``), and wheel k at s = s_front − d·(x_k − x_front), as in the integrator.
-    Nothing is assembled. The order is the integrator's: every train's wheels, first train first,
-    then every train's moving-force axles. Returns an empty (0, 3) array when the analysis, its
-    track or its train cannot be built (an invalid document is drawn without a train); an other
-    train that cannot be placed is left out.
-    """
-    none = np.zeros((0, 3))
+
+def train_start_points(project: Project | ModelIndex, analysis_id=None) -> list[tuple[np.ndarray, np.ndarray] | None]:
+    """Per train of analysis ``analysis_id`` (the first one when None; :func:`analysis_trains`'
+    order): the global xyz (m) of its wheels and of its moving-force axles at t = 0, two (n, 3)
+    arrays, or None for a train that cannot be placed (its row, track or train invalid). The cars
+    are built by the compiler's own template expansion (``projects.compile.vehicle_of``) and placed
+    by :meth:`solver.Train.from_cars`; the front wheel stands where
+    :func:`solver.scenario.resolve_path` puts it at t = 0 (the ``start``, the position an
+    ``entry_time`` gives, or two track elements before the entry joint, in the train's
+    ``direction``), and wheel k at s = s_front − d·(x_k − x_front), as in the integrator. Nothing is
+    assembled; [] without the analysis."""
     index = _index(project)
     row = _analysis(index.project, analysis_id)
-    first = None if row is None else _run_points(index, row, {})
-    if first is None:
-        return none
+    if row is None:
+        return []
     built: dict = {}
-    runs = [first] + [_run_points(index, other, built) for other in row.get("other_trains") or []
-                      if isinstance(other, dict)]
+    return [_run_points(index, train, built) for train in analysis_trains(row)]
+
+
+def start_wheel_points(project: Project | ModelIndex, analysis_id=None) -> np.ndarray:
+    """Global xyz (n, 3, m) of the wheels and moving-force axles of an analysis's trains at t = 0
+    (:func:`train_start_points`), in the integrator's order: every train's wheels, first train
+    first, then every train's moving-force axles. An empty (0, 3) array when the first train cannot
+    be placed (an invalid document is drawn without a train); an other train that cannot be placed
+    is left out."""
+    runs = train_start_points(project, analysis_id)
+    if not runs or runs[0] is None:
+        return np.zeros((0, 3))
     runs = [r for r in runs if r is not None]
     return np.concatenate([r[0] for r in runs] + [r[1] for r in runs])
 

@@ -45,15 +45,14 @@ from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QScrollArea, QVB
 from projects.commands import UNSET, InsertRows, SetCell, next_id
 from projects.compile import compile_analysis
 from projects.errors import ProjectError
-from projects.catalogue import ANALYSIS, BRIDGE
+from projects.catalogue import ANALYSIS, BRIDGE, DIRECTIONS
 from projects.fields import Ref
 from solver import integrator
 from solver.errors import SolverError
 
 from .forms import MESSAGE_STYLE, ChoiceEdit, FormGrid, LazyRefresh, RowEditor, ValueEdit, set_fields
 from .list_rows import RowList
-from .scenario import DIRECTION_SIGNS
-from .scenario_preview import ScenarioPreview, scenario_of
+from .scenario_preview import ScenarioPreview
 from .table_model import Column, TableModel, TableView
 
 TABLE = "analyses"
@@ -119,7 +118,7 @@ class OtherTrainsRows(RowList):
     columns = (
         Column("train", "Train", kind="text", tip="the id of a train"),
         Column("track", "Track", kind="text", tip="the id of the track it runs on"),
-        Column("direction", "Direction", kind="choice", optional=True, choices=tuple(DIRECTION_SIGNS),
+        Column("direction", "Direction", kind="choice", optional=True, choices=tuple(DIRECTIONS),
                tip="forward: along the track's s (default); backward: against it, from s = L"),
         Column("start", "Start", "m", optional=True,
                tip="track coordinate of the front wheel at t = 0; empty: from the entry time, or two track "
@@ -363,7 +362,6 @@ class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
         try:
             compiled = compile_analysis(self.controller.project, self._id, self.controller.problems)
             plan = integrator.plan(compiled.analysis)
-            runs, paths, tracks = scenario_of(compiled.analysis, plan)
         except ProjectError as error:
             more = len(error.problems) - 1
             text = (f"Steps: not known until the project compiles: {error.problems[0]}"
@@ -373,9 +371,10 @@ class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
         else:
             dt = compiled.analysis.dt
             lines = [f"{plan.n_steps} steps of Δt = {dt:g} s: {plan.n_steps * dt:.4g} s"
-                     + (" (until the train has left, plus the tail)" if compiled.analysis.duration is None else "")]
+                     + (" (until every train has left or stopped, plus the tail)" if compiled.analysis.duration is None
+                                else "")]
             lines += [f"Warning: {w}" for w in plan.warnings()]
             text = "\n".join(lines)
-            self.preview.draw(runs, paths, plan.duration, tracks)
+            self.preview.draw(plan.runs, plan.paths, plan.duration, plan.geometries)
         self.hint.setText(text)
         return text

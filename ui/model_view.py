@@ -47,7 +47,6 @@ Mouse and keys
 """
 from __future__ import annotations
 
-import copy
 import math
 
 import numpy as np
@@ -57,14 +56,10 @@ from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QPushButton, QVBox
 
 from projects.changes import EVERYTHING, Change
 from projects.commands import CreateTrack, chain_members
-from projects.document import Project
 from projects.errors import ProjectError
-from projects.track_pick import ModelIndex, add_pick, pick_problem, start_wheel_points, track_line
-from solver.motion import SpeedTable
-from solver.scenario import TrainRun, resolve_path
+from projects.track_pick import ModelIndex, add_pick, pick_problem, track_line, train_start_points
 
 from .plots import color
-from .scenario import DIRECTION_SIGNS, analysis_trains
 
 _S2, _S6 = math.sqrt(2.0), math.sqrt(6.0)
 #: Name → (2, 3) matrix taking global xyz (m) to the view's data coordinates (m).
@@ -95,9 +90,6 @@ _WHEEL_BRUSH = pg.mkBrush(0, 0, 0)
 DRAWN_TABLES = ("joints", "members", "rigid_links", "springs", "tracks", "trains", "vehicles", "speed_profiles")
 TRAIN_FIELDS = frozenset({"train", "track", "start", "direction", "entry_time", "speed", "acceleration", "v_min",
                           "v_max", "speed_profile", "other_trains"})
-#: The id of the one analysis row of the document :func:`train_wheel_points` hands
-#: :func:`projects.track_pick.start_wheel_points` for each train.
-_PLACED = "placed train"
 
 
 def draws(change: Change) -> bool:
@@ -119,67 +111,12 @@ def _scatter(symbol: str, size: float, brush, z: float, pen=None) -> pg.ScatterP
     return item
 
 
-def _speed_table(project: Project, profile_id) -> SpeedTable:
-    """The speed profile row ``profile_id`` as a solver table (KeyError: there is none such)."""
-    rows = project.data.get("speed_profiles")
-    row = next((r for r in rows if isinstance(r, dict) and r.get("id") == profile_id), None) \
-        if isinstance(rows, list) else None
-    if row is None or not isinstance(row.get("points"), list):
-        raise KeyError(profile_id)
-    x, v = zip(*row["points"]) if row["points"] else ((), ())
-    return SpeedTable(row.get("by"), tuple(x), tuple(v))
-
-
-def _run_start(project: Project, train: dict, s_joint: np.ndarray) -> tuple[float, int] | None:
-    """(front-wheel start s₀ (m), direction ±1) of one train of an analysis (the analysis row, or an
-    item of its ``other_trains``) on a track with joints at ``s_joint``, as the solver resolves it
-    (:func:`solver.scenario.resolve_path`: the start, else from the entry time and the speed
-    profile, else two elements before the entry end); None when its settings are not valid."""
-    direction = DIRECTION_SIGNS.get(train.get("direction", "forward"))
-    if direction is None:
-        return None
-    try:
-        table = None if train.get("speed_profile") is None else _speed_table(project, train["speed_profile"])
-        run = TrainRun(None, None, train.get("speed", 0.0), train.get("acceleration", 0.0), train.get("v_min", 0.0),
-                       train.get("v_max"), table, direction, train.get("start"), train.get("entry_time"))
-        if run.faults("train"):
-            return None
-        path = resolve_path(run, s_joint)
-    except (KeyError, TypeError, ValueError, ZeroDivisionError):
-        return None
-    return path.start, direction
-
-
 def train_wheel_points(index: ModelIndex, analysis_id=None) -> list[np.ndarray]:
     """Global xyz (n, 3) m of the wheels and axles at t = 0 of every train of an analysis (the first
-    one without ``analysis_id``): its own train first, then each of its ``other_trains``; a train
-    that cannot be placed (an invalid row, track or train) has none.
-
-    Each train is placed by :func:`projects.track_pick.start_wheel_points` (the compiler's cars, the
-    solver's spacing) with its front wheel at the start the solver resolves (:func:`_run_start`);
-    a train running backward is mirrored about its front wheel, so it trails towards larger s.
-    """
-    project = index.project
-    rows = [r for r in project.table("analyses") if isinstance(r, dict)]
-    row = rows[0] if analysis_id is None and rows else next((r for r in rows if r.get("id") == analysis_id), None)
-    if row is None:
-        return []
-    tracks = {r.get("id"): r for r in project.table("tracks") if isinstance(r, dict)}
-    out = []
-    for train in analysis_trains(row):
-        track = tracks.get(train.get("track")) if isinstance(train.get("track"), (str, int)) else None
-        line = track_line(index, track.get("members")) if track else None
-        placed = _run_start(project, train, line.s_joint) if line is not None and len(line.s_joint) > 1 else None
-        if placed is None:
-            out.append(np.zeros((0, 3)))
-            continue
-        start, direction = placed
-        one = copy.copy(index)  # the same joints and members, one analysis: this train at its start
-        one.project = Project({**project.data, "analyses": [
-            {"id": _PLACED, "train": train.get("train"), "track": train.get("track"), "start": start}]})
-        points = start_wheel_points(one, _PLACED)
-        out.append(points if direction > 0 else 2.0 * line.at(start) - points)
-    return out
+    one without ``analysis_id``; :func:`projects.track_pick.train_start_points`), one array per
+    train in the solver's order; a train that cannot be placed (an invalid row, track or train)
+    has none."""
+    return [np.zeros((0, 3)) if p is None else np.vstack(p) for p in train_start_points(index, analysis_id)]
 
 
 class ModelGeometry:

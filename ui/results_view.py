@@ -70,7 +70,6 @@ from projects.results_io import COMPONENTS, ResultsFile
 from projects.summary import VERTICAL, summarise
 
 from .plots import PlotPanel, color, link_x_ranges
-from .scenario import analysis_trains
 from .table_model import Column, RowsAdapter, TableModel, TableView
 
 __all__ = ["ResultsView", "TrackLine"]
@@ -108,7 +107,7 @@ class TrackLine:
 
     @classmethod
     def of_trains(cls, rf: ResultsFile, project: Project | None = None) -> tuple["TrackLine | None", ...]:
-        """The track of each train of ``rf``'s analysis (:func:`ui.scenario.analysis_trains`: the
+        """The track of each train of ``rf``'s analysis (:func:`projects.track_pick.analysis_trains`: the
         solver's order, as ``wheel_train`` counts), read from the project stored in the results (else
         from ``project``) by :func:`projects.track_pick.track_line`, as the solver orders it. The tracks
         passed the solver's checks (connected, collinear) when the run compiled; a train's is None when
@@ -122,7 +121,7 @@ class TrackLine:
         index = track_pick.ModelIndex(project)
         rows = {j: k for k, j in enumerate(rf.joint_ids)}
         out = []
-        for train in analysis_trains(row):
+        for train in track_pick.analysis_trains(row):
             track = project.find("tracks", train.get("track"))
             line = track_pick.track_line(index, track.get("members")) if track else None
             out.append(None if line is None or any(j not in rows for j in line.joints) else

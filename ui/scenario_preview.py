@@ -5,42 +5,21 @@ front wheel's track coordinate s (m) against t (s) over the run's duration, one 
 dashed horizontal lines at s = 0 and s = L of each track: where the curves of two trains on one
 track cross, they meet. A train running backward (against s) has a falling curve.
 
-Nothing here moves a train: the positions are the solver's own (:class:`solver.scenario.RunPath`,
-the plan's ``paths`` when it has them, else :func:`solver.scenario.resolve_path` of each run on its
-resolved track).
+Nothing here moves a train: the positions are the solver's own (the ``paths`` of
+:func:`solver.integrator.plan`, :class:`solver.scenario.RunPath`).
 """
 from __future__ import annotations
 
 import numpy as np
 
-from solver.scenario import resolve_path
-from solver.track import resolve_track
-
 from .plots import PlotPanel, color
 
-__all__ = ["ScenarioPreview", "scenario_of", "front_positions", "PREVIEW_SAMPLES"]
+__all__ = ["ScenarioPreview", "front_positions", "PREVIEW_SAMPLES"]
 
 #: Times sampled over the duration (the motion is piecewise quadratic: smooth at this many).
 PREVIEW_SAMPLES = 201
 #: Colour of the track-end lines.
 TRACK_END_COLOR = "#7f7f7f"
-
-
-def scenario_of(analysis, plan) -> tuple[tuple, tuple, tuple]:
-    """(runs, paths, track geometries, one per run) of a compiled analysis and its plan
-    (:func:`solver.integrator.plan`): the plan's ``runs``, ``paths`` and ``geometries`` when it has
-    them, else ``analysis.runs()`` resolved on their tracks (the plan's ``geometry`` for the first
-    train's). Raises SolverError for a track that does not resolve."""
-    runs = tuple(getattr(plan, "runs", None) or analysis.runs())
-    tracks = getattr(plan, "geometries", None)
-    if tracks is None:
-        resolved = {analysis.track: plan.geometry}
-        for run in runs:
-            if run.track not in resolved:
-                resolved[run.track] = resolve_track(analysis.structure, run.track)
-        tracks = tuple(resolved[run.track] for run in runs)
-    paths = getattr(plan, "paths", None) or tuple(resolve_path(run, g.s_joint) for run, g in zip(runs, tracks))
-    return runs, tuple(paths), tuple(tracks)
 
 
 def front_positions(paths, duration: float, n: int = PREVIEW_SAMPLES) -> tuple[np.ndarray, np.ndarray]:

@@ -3,18 +3,13 @@ editor, the preview of the trains' positions against time, the model view's trai
 results view with several trains (cars named by train, each train animated on its own track).
 
 The project format of scenarios (``other_trains``, ``direction``, … in an analysis row, schema v3)
-is written straight into the document here. On this branch the validator does not know those
-fields yet: it reports ``other_trains`` as an unknown field, and the compiler ignores it. So the
-tests that need the compiled scenario stand in for the project layer's compiler with
-:func:`_compile_scenario` (the real compiler, then the other trains added as
-:class:`solver.scenario.TrainRun` s), and a cell's tint is checked against a problem of the shape
-the validator gives a list item (``((noun, k), field)``).
+is written straight into the document here and compiled by the project layer's own compiler.
 """
 from __future__ import annotations
 
 import copy
-import json
 import dataclasses
+import json
 from types import SimpleNamespace
 
 import numpy as np
@@ -28,13 +23,11 @@ from projects.fileio import load_project
 from projects.track_pick import ModelIndex
 from solver import integrator
 from solver.scenario import TrainRun, resolve_path
-from ui import analysis_editor
 from ui.analysis_editor import AnalysisEditor
 from ui.document import DocumentController
 from ui.model_view import ModelView, train_wheel_points
 from ui.results_view import ResultsView
-from ui.scenario import DIRECTION_SIGNS
-from ui.scenario_preview import front_positions, scenario_of
+from ui.scenario_preview import front_positions
 
 from .test_run_worker import make_run, run_and_wait  # noqa: F401 - make_run is a fixture
 
@@ -54,8 +47,8 @@ def _other_trains(controller):
 
 @pytest.fixture
 def scenario(qtbot):
-    """The paper example's analysis with a second train running backward on the same track (its
-    document validated as it is: other_trains is an unknown field here); the editor showing it."""
+    """The paper example's analysis with a second train running backward on the same track; the
+    editor showing it."""
     project = load_project(example_path("paper-two-span"))
     project.find("analyses", AID)["other_trains"] = [
         {"train": TRAIN, "track": TRACK, "speed": 40.0, "direction": "backward"}]
@@ -65,21 +58,6 @@ def scenario(qtbot):
     editor.set_analysis(AID)
     yield controller, editor
     controller.deleteLater()
-
-
-def _compile_scenario(project, analysis_id, problems=None):
-    """Compile as the project layer will: the analysis without its other trains by the real compiler
-    (validation skipped: this branch's validator refuses the new fields), then each item of
-    ``other_trains`` as a TrainRun on the analysis's train and track (the only ones of the example)."""
-    data = copy.deepcopy(project.data)
-    row = next(r for r in data["analyses"] if r["id"] == analysis_id)
-    items = row.pop("other_trains", [])
-    compiled = compile_analysis(Project(data), analysis_id, [])
-    a = compiled.analysis
-    others = tuple(TrainRun(a.train, a.track, item["speed"], start=item.get("start"), name=f"other {k + 1}",
-                            direction=DIRECTION_SIGNS[item.get("direction", "forward")])
-                   for k, item in enumerate(items))
-    return dataclasses.replace(compiled, analysis=dataclasses.replace(a, other_trains=others))
 
 
 # ---- the other-trains spreadsheet ---------------------------------------------------------------------
@@ -180,16 +158,15 @@ def test_an_invalid_cell_is_tinted_with_the_validators_message(scenario):
 
 # ---- the preview ----------------------------------------------------------------------------------------
 
-def test_the_preview_has_one_curve_per_train_and_a_backward_train_falls(scenario, monkeypatch):
+def test_the_preview_has_one_curve_per_train_and_a_backward_train_falls(scenario):
     """With the scenario compiled, the preview shows each train's front s (m) against t (s): the
     first train rising from before s = 0, the backward one falling from beyond s = L, both from the
     solver's paths; dashed lines at s = 0 and s = L."""
     controller, editor = scenario
-    monkeypatch.setattr(analysis_editor, "compile_analysis", _compile_scenario)
     text = editor.refresh_hint()
     assert "steps" in text
     curves = editor.preview.curves()
-    assert [c.name for c in curves] == ["train 1", "other 1"]
+    assert [c.name for c in curves] == [TRAIN, f"{TRAIN} (2)"]
     (t1, s1), (t2, s2) = (c.data() for c in curves)
     assert t1[0] == 0.0 and np.all(np.diff(s1) > 0) and s1[0] == pytest.approx(-2.0)
     assert np.all(np.diff(s2) < 0) and s2[0] == pytest.approx(LENGTH + 2.0)
@@ -200,10 +177,9 @@ def test_the_preview_has_one_curve_per_train_and_a_backward_train_falls(scenario
         "t (s)", "s (m)")
 
 
-def test_the_preview_is_cleared_with_a_message_when_the_analysis_does_not_compile(scenario, monkeypatch):
+def test_the_preview_is_cleared_with_a_message_when_the_analysis_does_not_compile(scenario):
     """Δt = 0 does not compile: the hint line says why and the preview has no curve (no traceback)."""
     controller, editor = scenario
-    monkeypatch.setattr(analysis_editor, "compile_analysis", _compile_scenario)
     editor.refresh_hint()
     assert len(editor.preview.curves()) == 2
     _row(controller)["dt"] = 0.0
@@ -211,30 +187,19 @@ def test_the_preview_is_cleared_with_a_message_when_the_analysis_does_not_compil
     assert text.startswith("Steps: not known") and editor.preview.curves() == []
 
 
-def test_the_preview_on_this_branch_compiler_shows_why_it_is_empty(scenario):
-    """Without the project layer's support, ``other_trains`` is an unknown field: the preview is
-    empty and the hint line names the problem, as does the line of the problems off the form."""
-    controller, editor = scenario
-    assert "other_trains" in editor.refresh_hint() and editor.preview.curves() == []
-    assert "other_trains: unknown field" in editor.other_problems.text()
-
-
 def test_front_positions_follow_the_solvers_paths(controller_for):
-    """The preview's samples are RunPath.front of each run, whether the plan has ``paths`` or they
-    come from resolve_path (the committed API): same start, direction and motion."""
+    """The preview's samples are RunPath.front of each run of the plan: a backward run entering at
+    1 s at 20 m/s is at s = L + 20 − 20·t … and the first train at −2 + v·t."""
     controller = controller_for("paper-two-span")
-    compiled = _compile_scenario(controller.project, AID)
+    compiled = compile_analysis(controller.project, AID)
     plan = integrator.plan(compiled.analysis)
-    runs, paths, tracks = scenario_of(compiled.analysis, plan)
-    assert [r.name for r in runs] == ["train 1"] and tracks[0].length == pytest.approx(LENGTH)
+    assert [r.name for r in plan.runs] == [compiled.train_id] and plan.geometries[0].length == pytest.approx(LENGTH)
     backward = TrainRun(compiled.analysis.train, compiled.analysis.track, 20.0, direction=-1, entry_time=1.0)
-    path = resolve_path(backward, tracks[0].s_joint)
-    t, s = front_positions([*paths, path], 4.0, n=5)
+    path = resolve_path(backward, plan.geometries[0].s_joint)
+    t, s = front_positions([*plan.paths, path], 4.0, n=5)
     np.testing.assert_allclose(t, [0, 1, 2, 3, 4])
     np.testing.assert_allclose(s[1], [LENGTH + 20, LENGTH, LENGTH - 20, LENGTH - 40, LENGTH - 60])
     np.testing.assert_allclose(s[0], -2.0 + compiled.analysis.speed * t)
-    planned = SimpleNamespace(geometry=plan.geometry, runs=(*runs, backward), paths=(*paths, path))
-    assert scenario_of(compiled.analysis, planned)[1][1] is path
 
 
 # ---- the model view ---------------------------------------------------------------------------------------
@@ -277,18 +242,11 @@ def test_the_model_view_places_a_train_by_its_entry_time_and_redraws_on_edits(sc
 
 # ---- the results view --------------------------------------------------------------------------------------
 
-class _TwoTrains:
-    """A results file as one of two trains reads (solver.results.Results on main): the paper run's
-    two cars as two trains of one car each (``train_names``, ``wheel_train``; ``wheel_car`` and
-    ``vehicle_car`` number the cars of all trains together)."""
-
-    def __init__(self, rf):
-        self._rf = rf
-        self.train_names = ("ICE", "TGV")
-        self.wheel_train = np.asarray(rf.wheel_car)
-
-    def __getattr__(self, name):
-        return getattr(self._rf, name)
+def _two_trains(rf, **changes):
+    """The paper run's results as if its two cars were two trains of one car each (``train_names``,
+    ``wheel_train``; ``wheel_car`` and ``vehicle_car`` number the cars of all trains together, as
+    solver.results does)."""
+    return dataclasses.replace(rf, train_names=("ICE", "TGV"), wheel_train=np.asarray(rf.wheel_car), **changes)
 
 
 def test_cars_are_named_by_their_train(qtbot, controller_for, make_run):  # noqa: F811 - a fixture
@@ -305,7 +263,7 @@ def test_cars_are_named_by_their_train(qtbot, controller_for, make_run):  # noqa
         return [tree.topLevelItem(i).text(0) for i in range(tree.topLevelItemCount())]
 
     assert [g.split(" (")[0] for g in groups()] == ["car 1", "car 2"]
-    view.set_results(_TwoTrains(rf))
+    view.set_results(_two_trains(rf))
     assert [g.split(" (")[0] for g in groups()] == ["ICE: car 1", "TGV: car 1"]
     assert [tree.topLevelItem(i).childCount() for i in range(2)] == [4, 4]
     assert view.checked_wheels() == list(range(8))
@@ -326,8 +284,7 @@ def test_the_animation_puts_each_train_on_its_own_track(qtbot, controller_for, m
     data["tracks"].append({"id": "back", "members": girder["members"][::-1]})
     next(a for a in data["analyses"] if a["id"] == AID)["other_trains"] = [
         {"train": TRAIN, "track": "back", "speed": 40.0}]
-    two = _TwoTrains(rf)
-    two.project_json = json.dumps(data)
+    two = _two_trains(rf, project_json=json.dumps(data))
     view.set_results(two)
     first, back = view.train_tracks
     np.testing.assert_allclose(back.direction, -first.direction)
