@@ -371,8 +371,9 @@ class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
         else:
             dt = compiled.analysis.dt
             lines = [f"{plan.n_steps} steps of Δt = {dt:g} s: {plan.n_steps * dt:.4g} s"
-                     + (" (until every train has left or stopped, plus the tail)" if compiled.analysis.duration is None
-                                else "")]
+                     + ("" if compiled.analysis.duration is not None else
+                                f" (until {'the train has' if len(plan.runs) == 1 else 'every train has'} left or "
+                                "stopped, plus the tail)")]
             lines += [f"Warning: {w}" for w in plan.warnings()]
             text = "\n".join(lines)
             self.preview.draw(plan.runs, plan.paths, plan.duration, plan.geometries)
