@@ -218,7 +218,9 @@ def cmd_run(args) -> int:
         _err(f"error: the run finished but the results could not be written to {out}: {why}")
         return BAD_INPUT
     print(f"results written to {out}")
-    return WARNINGS if not summary.valid else OK
+    if results.idle_trains:
+        _err(f"warning: {', '.join(results.idle_trains)} never loaded the bridge (see the warnings)")
+    return WARNINGS if not summary.valid or results.idle_trains else OK
 
 
 def default_sweep_path(project: Path, in_cwd: bool = False) -> Path:

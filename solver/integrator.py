@@ -179,6 +179,7 @@ class _Coupled:
     axles: _Moving
     n_steps: int
     warnings: tuple[str, ...]
+    idle_trains: tuple[str, ...] = ()
 
     @property
     def train(self):
@@ -207,7 +208,8 @@ class Plan:
     editors show it as the user types): every train of the scenario (``runs``, first first), the
     resolved track of each (``geometries``), the bases of the distinct tracks (``tracks``), each
     run's start and motion (``paths``), the number of steps, the warnings about the tracks and
-    trains, and the run's size (:class:`RunSize`: steps and memory of its results).
+    trains, the run's size (:class:`RunSize`: steps and memory of its results) and the trains
+    that never load the bridge during the run (``idle_trains``, names; each also warned).
     ``geometry``, ``basis`` and ``start`` are the first train's."""
 
     analysis: Analysis
@@ -219,6 +221,7 @@ class Plan:
     n_steps: int
     track_warnings: tuple[str, ...]
     size: "RunSize"
+    idle_trains: tuple[str, ...] = ()
 
     @property
     def geometry(self) -> TrackGeometry:
@@ -364,9 +367,12 @@ def plan(analysis: Analysis) -> Plan:
     if duration is None:  # until every train has left the tracks' reach, or has stopped
         duration = max(t if math.isfinite(t) else p.motion.t_last for t, p in zip(t_clear, paths)) + analysis.tail
     warnings = [w for b in bases for w in b.geometry.warnings]
+    idle = []
     for r, re, p, t in zip(runs, reaches, paths, t_clear):
         where = "the train" if len(runs) == 1 else r.name
         t_in = p.motion.time_at(max(p.direction * ((re[0] if p.direction > 0 else re[1]) - p.start), 0.0))
+        if t == 0.0 or t_in >= duration:
+            idle.append(r.name)
         if t == 0.0:
             warnings.append(f"{where} starts beyond the end of its track in its direction of travel (front wheel "
                             f"at s = {p.start:.4g} m) and never loads the bridge; check its start and direction")
@@ -385,7 +391,7 @@ def plan(analysis: Analysis) -> Plan:
                             "(by default it starts two track elements before the bridge)")
     warnings += _overlaps(runs, run_track, paths, analysis.dt * np.arange(n_steps + 1))
     return Plan(analysis, runs, tuple(geometries), np.asarray(run_track, dtype=int), track_set, paths, n_steps,
-                tuple(warnings), size)
+                tuple(warnings), size, tuple(idle))
 
 
 def _overlaps(runs, run_track, paths, t: np.ndarray) -> list[str]:
@@ -421,6 +427,7 @@ def _compile(analysis: Analysis) -> _Coupled:
         axles=_Moving(p.tracks, p.paths, c.axle_run, c.force_x - front[c.axle_run], p.run_track),
         n_steps=p.n_steps,
         warnings=tuple(p.warnings(float(system.freq_hz.max()) if system.freq_hz.size else None)),
+        idle_trains=p.idle_trains,
     )
 
 

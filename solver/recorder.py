@@ -200,6 +200,7 @@ class Recorder:
             contact_loss=losses,
             gap=self.gap if self.unilateral else None,
             train_names=model.consist.names,
+            idle_trains=model.idle_trains,
             wheel_train=model.consist.wheel_run,
             axle_train=model.consist.axle_run,
         )

@@ -99,6 +99,8 @@ class Results:
     wheel_train, axle_train : (nw,), (na,) the train (index into ``train_names``) of each wheel
         and moving-force axle; ``wheel_car`` and ``vehicle_car`` number the cars of all trains
         together, the first train's first.
+    idle_trains : the trains that never loaded the bridge during the run (a start beyond the track's
+        end, or a duration that ends before they arrive; each is also a warning).
     """
 
     t: np.ndarray
@@ -137,6 +139,7 @@ class Results:
     contact_loss: tuple[ContactLoss, ...] = ()
     gap: np.ndarray | None = None
     train_names: tuple[str, ...] = ("train 1",)
+    idle_trains: tuple[str, ...] = ()
     wheel_train: np.ndarray | None = None
     axle_train: np.ndarray | None = None
 

@@ -216,6 +216,18 @@ def test_run_too_large_is_refused_and_a_large_one_prints_its_size(tmp_path, caps
     assert out.startswith("large run: ") and " steps, about " in out.splitlines()[0]
 
 
+def test_a_train_that_never_loads_the_bridge_exits_1_with_a_warning(tmp_path, capsys):
+    """A start 5 m beyond the 10 m beam's far end, running on (issue 14 item 3: this ran to a zero
+    response and exited 0): the run finishes, warns that the train never loads the bridge, and
+    exits 1."""
+    p = small_project()
+    p.data["analyses"][0]["start"] = 15.0
+    path = write(tmp_path, p)
+    assert main(["run", str(path)]) == 1
+    out, err = capsys.readouterr()
+    assert "never loads the bridge" in out and "never loaded the bridge" in err
+
+
 def test_run_unwritable_results_is_an_error(tmp_path, capsys):
     path = write(tmp_path, small_project())
     assert main(["run", str(path), "-o", str(tmp_path / "missing-dir" / "r.h5")]) == 2
