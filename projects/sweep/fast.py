@@ -43,13 +43,16 @@ from .effects import annex_c_of, named_peaks, sweep_sections
 
 
 def fast_possible(project: Project, analysis_id: str, cases) -> bool:
-    """Every train moving forces only, the analysis's bridge modal and no ``other_trains`` (module
-    docstring). A traffic scenario runs coupled: :func:`solver.sweep.moving_force_sweep` moves one
-    train over one track at one constant speed from the analysis's start, so it has no place for a
-    second train on another track, its direction or its entry time."""
+    """Every train moving forces only, the analysis's bridge modal, no ``other_trains`` and its own
+    train running forward from a start (module docstring). A traffic scenario runs coupled:
+    :func:`solver.sweep.moving_force_sweep` moves one train forward over one track at one constant
+    speed from the analysis's start, so it has no place for a second train, a backward direction or
+    an entry time."""
     row = analysis_row(project, analysis_id)
     bridge = row.get("bridge") or {}
-    return bridge.get("representation") == "modal" and not row.get("other_trains") and all(
+    one_forward = (not row.get("other_trains") and row.get("direction", "forward") == "forward"
+                   and row.get("entry_time") is None)
+    return bridge.get("representation") == "modal" and one_forward and all(
         moving_forces_only(project, t) for t in dict.fromkeys(c.train for c in cases))
 
 

@@ -273,8 +273,9 @@ def test_a_library_train_in_place_of_the_first_keeps_the_other_trains():
 
 
 def test_a_scenario_never_takes_the_single_train_fast_path():
-    """A modal bridge and moving-force trains would take the fast path; other trains send the
-    sweep to coupled runs."""
+    """A modal bridge and moving-force trains would take the fast path; other trains, a backward
+    direction or an entry time send the sweep to coupled runs (the fast path moves one train forward
+    from a start)."""
     data = load_project(example_path("ss-beam-moving-force")).data
     row = data["analyses"][0]
     row["bridge"] = {"representation": "modal", "f_max": 30.0}
@@ -282,6 +283,11 @@ def test_a_scenario_never_takes_the_single_train_fast_path():
     assert fast_possible(Project(data), row["id"], cases)
     row["other_trains"] = [{"train": row["train"], "track": row["track"], "speed": 20.0, "direction": "backward"}]
     assert problems_of(data) == [] and not fast_possible(Project(data), row["id"], cases)
+    del row["other_trains"]
+    for field, value in (("direction", "backward"), ("entry_time", 0.5)):  # one train, but not from a start forward
+        row[field] = value
+        assert problems_of(data) == [] and not fast_possible(Project(data), row["id"], cases), field
+        del row[field]
 
 
 def test_the_deck_of_a_scenario_is_on_every_track():
