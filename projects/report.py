@@ -485,8 +485,10 @@ def _assumptions_section(compiled, result) -> Section:
         items.append(f"Traffic scenario: each case also runs {', '.join(repr(n) for n in compiled.train_names[1:])} "
                      "with their own tracks, speeds, directions and entry times (the sweep sets the speed of "
                      "the analysis's train, or of every train with speed_of 'all'); the DAF's static reference is "
-                     "the swept train's alone, the other trains' static effect is in the dynamic runs only "
-                     "(to refine).")
+                     "the same traffic at rest: every train's static loads where the run has them at each step, "
+                     "quasi-statically (the trains together where they meet). LM71 (and SW/0) in the static checks "
+                     "and the design values load the analysis's own track only: the simultaneous loading of "
+                     "the other tracks (EN 1991-2 6.8.1, to verify) is not applied.")
     return Section("Assumptions", [items])
 
 

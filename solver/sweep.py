@@ -681,6 +681,50 @@ def static_crawl(asm, track: Track, trains, output_joints=None, interpolation: s
     return StaticCrawl(tuple(names), out, peak, peak_joint, location, front, h, effect_peak, effect_front)
 
 
+#: Step times whose quasi-static response is computed together (bounds the (n_basis × block) loads).
+SCENARIO_STATIC_BLOCK = 2048
+
+
+def scenario_static(analysis, output_joints) -> tuple[float, int, float]:
+    """The static counterpart of a coupled run of a traffic scenario, for its DAF: every train's
+    static loads (:func:`train_static_loads`) at the positions the run gives them at each step
+    time t_n (:func:`solver.integrator.plan`: the same starts, directions and speed profiles, on
+    every track), quasi-statically (K u = loads, no inertia), through the influence of the
+    scenario's stacked track basis on the output joints (:func:`static_influence` on the plan's
+    :class:`~solver.track.TrackSet`; the stiffness factorised once). With one train at constant
+    speed this is :func:`static_crawl` sampled at the run's positions; with several it holds them
+    together where the run has them (two trains meeting at midspan load it together).
+
+    Returns (peak, joint, t): the signed vertical displacement (m, up; a sag is negative) of largest
+    magnitude over the step times and ``output_joints``, relative to the bridge without the trains,
+    the structure joint index where it occurs and the time (s)."""
+    from .integrator import plan
+
+    p = plan(analysis)
+    out = np.atleast_1d(np.asarray(output_joints, dtype=int))
+    Z = static_influence(analysis.structure, p.tracks, out)
+    loads = []
+    for run, path, track in zip(p.runs, p.paths, p.run_track):
+        x, Q = train_static_loads(run.train)
+        loads.append((path, track, x - x.min(), Q))
+    best = (0.0, int(out[0]), 0.0)
+    t_all = analysis.dt * np.arange(p.n_steps + 1)
+    nb = p.tracks.n_basis
+    for lo in range(0, t_all.size, SCENARIO_STATIC_BLOCK):
+        t = t_all[lo:lo + SCENARIO_STATIC_BLOCK]
+        R = np.zeros(nb * t.size)
+        for path, track, x, Q in loads:
+            s = path.positions(t, x)  # (nt, nx)
+            idx, val = p.tracks.weights(np.full(s.size, track), s.ravel())
+            R += np.bincount((idx * t.size + np.repeat(np.arange(t.size), x.size)[:, None]).ravel(),
+                             weights=(val * np.tile(Q, t.size)[:, None]).ravel(), minlength=nb * t.size)
+        u = -(Z @ R.reshape(nb, t.size))  # (J, nt): downward loads
+        j, k = np.unravel_index(int(np.argmax(np.abs(u))), u.shape)
+        if abs(u[j, k]) > abs(best[0]):
+            best = (float(u[j, k]), int(out[j]), float(t[k]))
+    return best
+
+
 def resonance_speeds(n0: float, spacing: float, orders=(1, 2, 3, 4), v_min: float | None = None,
                      v_max: float | None = None) -> list[float]:
     """Resonance speeds v_i = n₀·D/i (m/s) of a train with regular spacing D (m) on a bridge of

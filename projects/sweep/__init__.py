@@ -15,9 +15,10 @@ moves one train on one track: :func:`~projects.sweep.fast.fast_possible`). ``swe
 whose speed a case sets: "first" (the default) the analysis's own train's — the train the sweep's
 ``trains`` put in its place —, the other trains keeping theirs; "all" every train's. A swept train
 runs at a constant speed (validation refuses an acceleration or a speed profile on it). The static
-reference of the DAF stays per swept train: its static crawl alone over the analysis's own track
-(:func:`static_displacements`); the other trains' static effect is in the dynamic run only, so a
-scenario's DAF is the peak of all trains' dynamic response over one train's static peak (to refine).
+reference of a scenario case's DAF is the same traffic at rest: every train's static loads where the
+run has them at each step, quasi-statically (:func:`solver.sweep.scenario_static`, per case: the
+speeds decide where the trains meet); a single train's stays its static crawl
+(:func:`static_displacements`, once per train).
 The deck is measured on the joints of every train's track (:func:`deck_joints`); ``sections`` need
 every other train on the analysis's track (validation), since their static correction
 (:class:`solver.effects.RunEffects`) uses that track's influence lines.

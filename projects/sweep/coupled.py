@@ -29,6 +29,23 @@ from .effects import annex_c_of, named_peaks, run_effects, sweep_sections, with_
 from .en import en_cutoff, static_displacements
 
 
+def _scenario_static(compiled, deck) -> tuple[float, str]:
+    """(static deck displacement m, joint id) of a scenario's case: every train's static loads where
+    the run has them at each step (:func:`solver.sweep.scenario_static`), so the DAF compares the
+    run with the same traffic at rest, the trains together where they meet."""
+    from solver import SolverError
+    from solver.sweep import scenario_static
+
+    from ..compile import solver_problems
+    from ..errors import ProjectError
+
+    try:
+        peak, joint, _ = scenario_static(compiled.analysis, deck)
+    except (SolverError, ValueError) as e:
+        raise ProjectError(solver_problems(e, compiled), f"analysis '{compiled.analysis_id}' failed") from None
+    return peak, compiled.joint_ids[joint]
+
+
 def run_case(project_json_text: str, analysis_id: str, train_id: str, speed: float,
              f_cut: float | None = None, static: tuple | None = None, setup: CaseSetup | None = None) -> CaseResult:
     """Compile the analysis with this train and speed (m/s), run it to the end, and reduce it to a
@@ -51,8 +68,11 @@ def run_case(project_json_text: str, analysis_id: str, train_id: str, speed: flo
     if f_cut is None:
         f_cut = en_cutoff(compiled.analysis.structure)
     f_cut = float(f_cut)
-    static_ref = static if static is not None else static_displacements(
-        json.dumps(project.data, allow_nan=False), analysis_row(project, analysis_id)["id"], [train_id])[train_id]
+    if compiled.analysis.other_trains:  # a scenario: the quasi-static run of the same traffic
+        static_ref = _scenario_static(compiled, deck)
+    else:
+        static_ref = static if static is not None else static_displacements(
+            json.dumps(project.data, allow_nan=False), analysis_row(project, analysis_id)["id"], [train_id])[train_id]
     from solver.integrator import drain
 
     from ..compile import run_compiled

@@ -112,8 +112,8 @@ def static_displacements(project_json_text: str, analysis_id: str, trains) -> di
     positive (a sag is negative). The bridge stiffness is factorised once for all the trains and
     the loads are stepped at a quarter of the shortest track element
     (:func:`solver.sweep.static_crawl`). Each train crawls alone over the analysis's own track: an
-    analysis's ``other_trains`` are left out (their static effect is in the dynamic run only;
-    :mod:`projects.sweep`, "Traffic scenarios"). Raises :class:`ProjectError` when it cannot be
+    analysis's ``other_trains`` are left out here (a scenario case's reference is its own quasi-static
+    run: :func:`solver.sweep.scenario_static`, :mod:`projects.sweep`, "Traffic scenarios"). Raises :class:`ProjectError` when it cannot be
     computed."""
     from solver import SolverError
     from solver.sweep import static_crawl

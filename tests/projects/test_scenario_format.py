@@ -382,7 +382,9 @@ def test_a_results_file_whose_trains_do_not_fit_is_damaged(short_scenario, tmp_p
 def test_a_sweep_of_the_double_track_example_runs_coupled_and_the_report_says_so():
     """One case of the bundled scenario (the northbound train at its own speed, the southbound one
     braking as in the analysis) runs coupled, and the report's assumptions name the other train
-    (HTML-escaped quotes) and the DAF's one-train static reference."""
+    (HTML-escaped quotes) and the DAF's static reference: the same traffic at rest, whose peak is
+    solver.sweep.scenario_static of the case's analysis (both trains; more than the northbound
+    train's static crawl alone)."""
     from projects.report import assessment_report, to_html
     from projects.sweep import run_sweep
 
@@ -391,4 +393,14 @@ def test_a_sweep_of_the_double_track_example_runs_coupled_and_the_report_says_so
     assert result.method == "coupled" and len(result.cases) == 1
     page = to_html(assessment_report(project, result))
     assert "Traffic scenario: each case also runs &#x27;southbound&#x27;" in page
-    assert "the other trains' static effect is in the dynamic runs only".replace("'", "&#x27;") in page
+    assert "the same traffic at rest" in page
+    from projects.sweep import case_project, compile_case, deck_joints
+    from projects.sweep.en import static_displacements
+    from solver.sweep import scenario_static
+
+    case = result.cases[0]
+    p = case_project(json.dumps(project.data), "meeting at midspan", "northbound", case.speed)
+    compiled = compile_case(p, "meeting at midspan", "northbound")
+    both, _, _ = scenario_static(compiled.analysis, deck_joints(p, compiled))
+    alone = static_displacements(json.dumps(project.data), "meeting at midspan", ["northbound"])["northbound"][0]
+    assert case.static_displacement == pytest.approx(both, rel=1e-12) and both < 1.5 * alone < 0

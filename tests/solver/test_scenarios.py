@@ -374,3 +374,41 @@ def test_a_start_far_before_the_bridge_is_warned():
                       start=-1e5, dt=1e-2))
     (w,) = [w for w in p.warnings() if "before its track" in w]
     assert "1e+05 m" in w and "2000 s" in w
+
+
+# ---- the static counterpart of a scenario (the DAF's reference) -----------------------------------
+
+def test_scenario_static_of_two_axles_meeting_at_midspan_is_twice_the_closed_form():
+    """Two 100 kN axles, one per track at ±e of the torsionally stiff girder, meeting at midspan at
+    t = 0.5 s: the quasi-static peak of the girder's midspan is 2·PL³/(48EI) (simply supported
+    beam, point load at midspan; the eccentric loads' torsion does not move the axis; EI the
+    girder's plus the two rail lines' 1 % each, as they bend with it), within 0.5 % (the B-spline
+    spreads a point load over a knot interval), at the meeting time; one axle alone gives
+    PL³/(48EI)."""
+    from solver.sweep import scenario_static
+
+    asm, girder, t1, t2 = two_track_girder(n=40)
+    mid = girder[len(girder) // 2]
+    axle = Train([moving_forces([1e5], [0.0])], [0.0])
+    v = 25.0
+    first = dict(structure=asm, train=axle, track=t1, speed=v, start=SPAN / 2 - 0.5 * v, dt=1e-3, duration=1.0)
+    meet = TrainRun(axle, t2, speed=v, direction=-1, start=SPAN / 2 + 0.5 * v)
+    w1 = 1e5 * SPAN**3 / (48 * 1.02 * FRYBA_EI)
+    peak, joint, t = scenario_static(Analysis(**first, other_trains=(meet,)), (mid,))
+    assert joint == mid and t == pytest.approx(0.5, abs=1e-9)
+    assert peak == pytest.approx(-2 * w1, rel=5e-3)
+    alone, _, _ = scenario_static(Analysis(**first), (mid,))
+    assert alone == pytest.approx(-w1, rel=5e-3)
+
+
+def test_scenario_static_of_one_train_is_the_static_crawl():
+    """One train at constant speed: the quasi-static peak at the run's step positions equals
+    static_crawl's (the positions differ by at most v·Δt/2 = 5 mm around a flat maximum: 0.01 %)."""
+    from solver.sweep import scenario_static, static_crawl
+
+    n = 20
+    asm, joints, members = ss_beam(n=n, EI=FRYBA_EI, mu=FRYBA_MU)
+    track = Track(tuple(members))
+    peak, _, _ = scenario_static(Analysis(asm, Train([AXLES], [0.0]), track, speed=10.0, dt=1e-3), joints)
+    crawl = static_crawl(asm, track, Train([AXLES], [0.0]), output_joints=joints)
+    assert peak == pytest.approx(float(crawl.peak[0]), rel=1e-4)
