@@ -412,3 +412,20 @@ def test_scenario_static_of_one_train_is_the_static_crawl():
     peak, _, _ = scenario_static(Analysis(asm, Train([AXLES], [0.0]), track, speed=10.0, dt=1e-3), joints)
     crawl = static_crawl(asm, track, Train([AXLES], [0.0]), output_joints=joints)
     assert peak == pytest.approx(float(crawl.peak[0]), rel=1e-4)
+
+
+def test_a_crawling_scenario_run_tends_to_its_static_counterpart():
+    """Two 100 kN axles meeting on the two-track girder at 2 m/s (speed parameter v/(2f₁L) ≈ 0.008):
+    the coupled run's peak midspan deflection equals scenario_static's within 2 % (DAF → 1 as
+    v → 0, EN 1991-2 6.4.6.5's static reference)."""
+    from solver.sweep import scenario_static
+
+    asm, girder, t1, t2 = two_track_girder(n=20)
+    mid = girder[len(girder) // 2]
+    axle = Train([moving_forces([1e5], [0.0])], [0.0])
+    v = 2.0
+    an = Analysis(asm, axle, t1, speed=v, dt=5e-3, output_joints=(mid,), representation=ModalModel(n_modes=6),
+                  other_trains=(TrainRun(axle, t2, speed=v, direction=-1, entry_time=1.0),))
+    static, _, _ = scenario_static(an, (mid,))
+    res = solve(an)
+    assert res.joint_u[:, 0, 2].min() == pytest.approx(static, rel=2e-2)
