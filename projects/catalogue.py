@@ -827,7 +827,7 @@ ANALYSIS = _spec("analysis", "analysis", {
     **RUN_PROFILE,
     "dt": req(positive("s"), header="Δt", unit="s", solver="dt", tip="time step"),
     "duration": opt_null(positive("s"), header="Duration", unit="s", solver="duration",
-                         default=solver_default(_A, "duration"), absent="until the train has left, plus the tail"),
+                         default=solver_default(_A, "duration"), absent="until every train has left or stopped, plus the tail"),
     "tail": opt(non_negative("s"), header="Tail", unit="s", column=False, solver="tail",
                 default=solver_default(_A, "tail"), tip="free vibration after the train has left"),
     **RUN_TIMING,

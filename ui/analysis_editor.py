@@ -39,8 +39,8 @@ hint line says why).
 """
 from __future__ import annotations
 
-from PySide6.QtCore import QTimer
-from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QScrollArea, QVBoxLayout, QWidget
+from PySide6.QtCore import Qt, QTimer
+from PySide6.QtWidgets import QHBoxLayout, QLabel, QPushButton, QScrollArea, QSplitter, QVBoxLayout, QWidget
 
 from projects.commands import UNSET, InsertRows, SetCell, next_id
 from projects.compile import compile_analysis
@@ -201,7 +201,7 @@ class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
 
         self.other_trains_model = TableModel(controller, OtherTrainsRows(self._row, self._other_trains_command), self)
         self.other_trains_table = TableView(self.other_trains_model)
-        self.other_trains_table.setMaximumHeight(160)
+        self.other_trains_table.setMaximumHeight(200)
         self.add_train_button = QPushButton("Add train")
         self.add_train_button.clicked.connect(self.add_train)
         self.remove_train_button = QPushButton("Remove")
@@ -214,21 +214,30 @@ class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
         train_buttons.addWidget(self.remove_train_button)
         self.preview = ScenarioPreview()
 
-        body = QWidget()
+        body = QWidget()  # the form, scrolled on the left …
         body_layout = QVBoxLayout(body)
         body_layout.addWidget(self.form)
-        body_layout.addLayout(train_buttons)
-        body_layout.addWidget(self.other_trains_table)
-        body_layout.addWidget(self.other_problems)
-        body_layout.addWidget(self.hint)
-        body_layout.addWidget(self.preview)
         body_layout.addStretch(1)
         scroll = QScrollArea()
         scroll.setWidgetResizable(True)
         scroll.setWidget(body)
+        side = QWidget()  # … and the trains, the plan and the preview beside it, always in view
+        side_layout = QVBoxLayout(side)
+        side_layout.setContentsMargins(0, 0, 0, 0)
+        side_layout.addLayout(train_buttons)
+        side_layout.addWidget(self.other_trains_table)
+        side_layout.addWidget(self.other_problems)
+        side_layout.addWidget(self.hint)
+        side_layout.addWidget(self.preview, 1)
+        scroll.setMinimumWidth(body.minimumSizeHint().width() + scroll.verticalScrollBar().sizeHint().width() + 4)
+        split = QSplitter(Qt.Horizontal)
+        split.addWidget(scroll)
+        split.addWidget(side)
+        split.setStretchFactor(0, 1)
+        split.setStretchFactor(1, 1)
         layout = QVBoxLayout(self)
         layout.addLayout(top)
-        layout.addWidget(scroll, 1)
+        layout.addWidget(split, 1)
 
         controller.changed.connect(self.document_changed)
         controller.replaced.connect(lambda: self.set_analysis(None))

@@ -37,7 +37,7 @@ def test_form_shows_the_row_with_speed_in_kmh_and_ms(paper):
     assert (c["train"].value(), c["track"].value(), c["irregularity"].value()) == (
         "two paper cars", "girder", "paper bumps")
     assert e["output_joints"].text() == "J75, J225"
-    assert e["duration"].text() == "" and "until the train has left" in e["duration"].placeholderText()
+    assert e["duration"].text() == "" and "has left or stopped" in e["duration"].placeholderText()
     assert e["tail"].placeholderText() == "default 0.5"
     assert (c["interpolation"].value(), c["track_profile"].value(), c["representation"].value()) == (
         "bspline", "level", "full")
