@@ -16,11 +16,12 @@ as the analysis will use them. The dashed curve is a PSD preview that is not in 
 
 Edits
 -----
-One cell of the points table is one ``SetCell`` on ``("points", k, 0|1)``; a paste, an inserted or a
-deleted row, and a CSV import replace the whole ``points`` list with one ``SetCell`` (one undo step,
-wrapped in a Macro so consecutive replacements do not merge). Generated profiles are new rows,
-either kept as a 'psd' row (spectrum, length, band, seed: small, and the solver regenerates the
-same sample from the seed) or as sampled 'points' (to edit by hand or hand over to other programs).
+The points table is the shared :class:`ui.points_sheet.PointsAdapter`: one cell is one ``SetCell``
+on ``("points", k, 0|1)``; a paste, an inserted or a deleted row, and a CSV import replace the whole
+``points`` list with one ``SetCell`` (one undo step, wrapped in a Macro so consecutive replacements
+do not merge). Generated profiles are new rows, either kept as a 'psd' row (spectrum, length, band,
+seed: small, and the solver regenerates the same sample from the seed) or as sampled 'points' (to
+edit by hand or hand over to other programs).
 """
 from __future__ import annotations
 
@@ -31,18 +32,20 @@ from pathlib import Path
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt, Signal
-from PySide6.QtWidgets import (QFileDialog, QGroupBox, QHBoxLayout, QLabel, QPushButton, QSplitter,
+from PySide6.QtWidgets import (QFileDialog, QGroupBox, QHBoxLayout, QLabel, QPushButton,
                                QStackedWidget, QVBoxLayout, QWidget)
 
-from projects.commands import UNSET, InsertRows, Macro, SetCell, next_id
+from projects.commands import UNSET
 from projects.compile import irregularity_of
 from projects.errors import ProjectError
 from solver.irregularity import INTERPOLATIONS as IRREGULARITY_INTERPOLATIONS
 from solver.irregularity import FRA_A, GERMAN_AV, Irregularity
 
-from .forms import MESSAGE_STYLE, ChoiceEdit, FormGrid, LazyRefresh, RowEditor, ValueEdit, set_fields
+from .forms import ChoiceEdit, FormGrid, ValueEdit, set_fields
 from .plots import PALETTE, PlotPanel
-from .table_model import Column, RowsAdapter, TableModel, TableView, get_path, parse_number
+from .points_sheet import PointsAdapter, PointsRowEditor, replace_points
+from .points_sheet import read_points_csv as read_pairs_csv
+from .table_model import Column
 
 TABLE = "irregularities"
 #: r is shown in mm and stored in m: shown = stored × R_SCALE.
@@ -62,6 +65,9 @@ DEFAULT_LEVEL = {"FRA": 5, "German": "low"}
 DEFAULT_PSD = {"family": "FRA", "level": 5, "length": 100.0, "seed": 0, "taper": 0.0}
 #: A new points irregularity: a flat 10 m profile (valid; edit or paste over it).
 NEW_POINTS = [[0.0, 0.0], [5.0, 0.0], [10.0, 0.0]]
+#: The points spreadsheet's columns (keys: the index in the point [s, r]); r shown in mm.
+POINTS_COLUMNS = (Column(0, "s", "m", tip="track coordinate, strictly increasing"),
+                  Column(1, "r", "mm", tip="irregularity, positive up (stored in m)"))
 
 
 # ---- Qt-free helpers ---------------------------------------------------------------------------
@@ -94,134 +100,14 @@ def psd_row(family: str, level, length: float, band=None, seed: int = 0, taper: 
     return row
 
 
-def _split(line: str) -> list[str]:
-    """The cells of a CSV line: tab, semicolon or comma separated (the first found), else blanks."""
-    for separator in ("\t", ";", ","):
-        if separator in line:
-            cells = [c.strip() for c in line.split(separator)]
-            break
-    else:
-        cells = line.split()
-    while cells and cells[-1] == "":
-        cells.pop()
-    return cells
-
-
 #: Largest points file imported (bytes): about 2 million lines "s, r" — far beyond a measured profile.
 MAX_POINTS_FILE_BYTES = 64_000_000
 
 
 def read_points_csv(path) -> list[list[float]]:
-    """Points [[s, r], …] (m) from a two-column text file (s, r in metres; an optional header line;
-    comma, semicolon or tab separated; '.' decimal; blank lines skipped).
-
-    Raises OSError if the file cannot be read and ValueError naming every bad line (up to 5), or the
-    file's size when it is over MAX_POINTS_FILE_BYTES (checked before reading).
-    """
-    name = Path(path).name
-    size = Path(path).stat().st_size
-    if size > MAX_POINTS_FILE_BYTES:
-        raise ValueError(f"{name}: the file has {size / 1e6:.4g} MB; accepted: up to {MAX_POINTS_FILE_BYTES / 1e6:g} MB "
-                         "(about 2 million points). Nothing was imported.")
-    points: list[list[float]] = []
-    bad: list[str] = []
-    header_allowed = True
-    for number, line in enumerate(Path(path).read_text(encoding="utf-8-sig").splitlines(), start=1):
-        if not line.strip():
-            continue
-        cells = _split(line)
-        try:
-            if len(cells) != 2:
-                raise ValueError(f"{len(cells)} columns; accepted: two columns s, r in m")
-            points.append([parse_number(c) for c in cells])
-        except ValueError as error:
-            if not header_allowed:
-                bad.append(f"line {number}: {error}")
-        header_allowed = False
-    if bad:
-        more = f"; and {len(bad) - 5} more bad lines" if len(bad) > 5 else ""
-        raise ValueError(f"{name}: {'; '.join(bad[:5])}{more}. Nothing was imported.")
-    if not points:
-        raise ValueError(f"{name}: no points found; accepted: lines of two numbers s, r in m")
-    return points
-
-
-def _replace_points(row_id, points: list, text: str) -> Macro:
-    """One undo step that replaces the whole points list (a Macro: it never merges with the next)."""
-    return Macro(text, [SetCell(TABLE, row_id, "points", points)])
-
-
-# ---- the points spreadsheet --------------------------------------------------------------------
-
-class PointsAdapter(RowsAdapter):
-    """The points [s, r] of one 'points' irregularity (``irregularity_id``) as spreadsheet rows.
-
-    Column keys are the index in the point (0: s, 1: r); r is shown in mm (``R_SCALE``).
-    """
-
-    table = TABLE
-    can_insert = True
-    columns = (Column(0, "s", "m", tip="track coordinate, strictly increasing"),
-               Column(1, "r", "mm", tip="irregularity, positive up (stored in m)"))
-    scale = {0: 1.0, 1: R_SCALE}
-
-    def __init__(self):
-        self.irregularity_id = None
-
-    def rows(self, project) -> list:
-        row = project.find(TABLE, self.irregularity_id) if self.irregularity_id is not None else None
-        points = row.get("points") if row is not None and row.get("kind") == "points" else None
-        return points if isinstance(points, list) else []
-
-    def value(self, project, r, column):
-        value = get_path(self.rows(project)[r], column.path)
-        if isinstance(value, (int, float)) and not isinstance(value, bool):
-            return value * self.scale[column.key]
-        return value
-
-    def problems(self, controller, r):
-        """The problems of point r + 1 (their path starts with it), on both cells of the row."""
-        mine = "\n".join(p.message for p in controller.problems if p.table == TABLE and p.id == self.irregularity_id
-                          and p.field == "points" and p.path[:1] == (("point", r),))
-        return {"0": mine, "1": mine} if mine else {}
-
-    def set_values(self, project, edits):
-        points = self.rows(project)
-        if len(edits) == 1 and edits[0][0] < len(points):
-            r, column, value = edits[0]
-            return SetCell(TABLE, self.irregularity_id, ("points", r, column.key), value / self.scale[column.key])
-        new = copy.deepcopy(points)
-        for r, column, value in edits:
-            new.extend([0.0, 0.0] for _ in range(r + 1 - len(new)))
-            if not (isinstance(new[r], list) and len(new[r]) == 2):
-                new[r] = [0.0, 0.0]
-            new[r][column.key] = value / self.scale[column.key]
-        return _replace_points(self.irregularity_id, new, f"Paste {len(edits)} cells into the points of "
-                                                          f"{self.irregularity_id}")
-
-    def insert(self, project, index, n):
-        """``n`` points at ``index``: evenly between the neighbours (r interpolated linearly), or
-        continuing the end spacing (1 m if there is none) beyond the first or last point."""
-        points = self.rows(project)
-        s = [p[0] for p in points]
-        if 0 < index < len(s):
-            new_s = np.linspace(s[index - 1], s[index], n + 2)[1:-1]
-        elif s and index == len(s):
-            step = s[-1] - s[-2] if len(s) > 1 else 1.0
-            new_s = s[-1] + step * np.arange(1, n + 1)
-        elif s:
-            step = s[1] - s[0] if len(s) > 1 else 1.0
-            new_s = s[0] - step * np.arange(n, 0, -1)
-        else:
-            new_s = np.arange(n, dtype=float)
-        new_r = np.interp(new_s, s, [p[1] for p in points]) if s else np.zeros(n)
-        new = [*points[:index], *([float(a), float(b)] for a, b in zip(new_s, new_r)), *points[index:]]
-        return _replace_points(self.irregularity_id, new, f"Insert {n} points into {self.irregularity_id}")
-
-    def delete(self, project, rows):
-        gone = set(rows)
-        new = [p for k, p in enumerate(self.rows(project)) if k not in gone]
-        return _replace_points(self.irregularity_id, new, f"Delete {len(gone)} points of {self.irregularity_id}")
+    """Points [[s, r], …] (m) from a two-column text file, s and r in metres
+    (:func:`ui.points_sheet.read_points_csv`, at most MAX_POINTS_FILE_BYTES)."""
+    return read_pairs_csv(path, "s, r in m", MAX_POINTS_FILE_BYTES)
 
 
 # ---- the PSD form ------------------------------------------------------------------------------
@@ -308,10 +194,10 @@ class PsdForm(QWidget):
 
 # ---- the editor --------------------------------------------------------------------------------
 
-class IrregularityEditor(LazyRefresh, RowEditor, QWidget):
+class IrregularityEditor(PointsRowEditor):
     """Edit the irregularities of the open project (see the module docstring for units).
 
-    Public: ``set_irregularity(id)``, ``current_id()``, ``new_points()``, ``import_csv(path)``,
+    Public: ``set_irregularity(id)`` (``show_row``), ``current_id()``, ``new_points()``, ``import_csv(path)``,
     ``preview()``, ``generate(...)``; widgets ``chooser``, ``interpolation``, ``points_view`` (and
     ``points_model``), ``psd_form``, ``generator``, ``plot`` (a :class:`ui.plots.PlotPanel`: readout,
     CSV and image export); its items ``profile_curve`` (r in mm), ``points_curve`` and
@@ -322,14 +208,11 @@ class IrregularityEditor(LazyRefresh, RowEditor, QWidget):
     shows = ("irregularities",)
 
     def __init__(self, controller, parent=None):
-        super().__init__(parent)
-        self.controller = controller
-        self._id = None
+        super().__init__(controller, PointsAdapter(TABLE, POINTS_COLUMNS, (1.0, R_SCALE),
+                                                   lambda row: row.get("kind") == "points"), parent)
         self._profile_key: str | None = None
         self._profile_value: tuple[Irregularity | None, list[str]] = (None, [])
 
-        self.chooser = ChoiceEdit()
-        self.chooser.committed.connect(self.set_irregularity)
         new_button = QPushButton("New (points)")
         new_button.clicked.connect(self.new_points)
         import_button = QPushButton("Import CSV…")
@@ -344,9 +227,6 @@ class IrregularityEditor(LazyRefresh, RowEditor, QWidget):
         self.interpolation = ChoiceEdit([(k, k) for k in IRREGULARITY_INTERPOLATIONS])
         self.interpolation.setToolTip("cubic: C² natural spline (default); linear: for ramps and steps")
         self.interpolation.committed.connect(lambda v: set_fields(controller, TABLE, self._id, {"interpolation": v}))
-        self.adapter = PointsAdapter()
-        self.points_model = TableModel(controller, self.adapter, self)
-        self.points_view = TableView(self.points_model)
         points_page = QWidget()
         points_layout = QVBoxLayout(points_page)
         points_layout.setContentsMargins(0, 0, 0, 0)
@@ -368,9 +248,6 @@ class IrregularityEditor(LazyRefresh, RowEditor, QWidget):
         for page in (QLabel("No irregularity: add one with New or generate one from a spectrum."),
                      points_page, psd_page):
             self.pages.addWidget(page)
-        self.problems_label = QLabel()
-        self.problems_label.setStyleSheet(MESSAGE_STYLE)
-        self.problems_label.setWordWrap(True)
 
         self.generator = PsdForm()
         self.generator.show_row(DEFAULT_PSD)
@@ -396,39 +273,9 @@ class IrregularityEditor(LazyRefresh, RowEditor, QWidget):
         self.preview_curve: pg.PlotDataItem | None = None
         self._preview: tuple[np.ndarray, np.ndarray] | None = None  # s [m], r [mm]
 
-        left = QWidget()
-        left_layout = QVBoxLayout(left)
-        left_layout.addLayout(top)
-        left_layout.addWidget(self.pages, 1)
-        left_layout.addWidget(self.problems_label)
-        left_layout.addWidget(generate_box)
-        splitter = QSplitter()
-        splitter.addWidget(left)
-        splitter.addWidget(self.plot)
-        splitter.setStretchFactor(1, 1)
-        QVBoxLayout(self).addWidget(splitter)
+        self._assemble((top, self.pages, self.problems_label, generate_box), self.pages, self.plot)
 
-        controller.changed.connect(self.document_changed)
-        controller.replaced.connect(lambda: self.set_irregularity(None))
-        controller.selectionChanged.connect(self.follow_selection)
-        self.set_irregularity(None)
-
-    # ---- choosing --------------------------------------------------------------------------------
-    def current_id(self):
-        return self._id
-
-    def set_irregularity(self, row_id) -> None:
-        """Show the irregularity ``row_id`` (None or an unknown id: the first one, if any)."""
-        ids = self.controller.project.ids(TABLE)
-        self._id = row_id if row_id in ids else (ids[0] if ids else None)
-        self.adapter.irregularity_id = self._id
-        self.points_model.refresh()
-        self.refresh()
-
-    show_row = set_irregularity
-
-    def _row(self) -> dict | None:
-        return self.controller.project.find(TABLE, self._id) if self._id is not None else None
+    set_irregularity = PointsRowEditor.show_row
 
     def _profile(self, row: dict) -> tuple[Irregularity | None, list[str]]:
         """:func:`profile_of`, remembered for the last row content (ids aside): a generated
@@ -439,14 +286,8 @@ class IrregularityEditor(LazyRefresh, RowEditor, QWidget):
         return self._profile_value
 
     # ---- showing ---------------------------------------------------------------------------------
-    def refresh(self) -> None:
-        """Re-read the document: chooser, page, messages and plot."""
-        ids = self.controller.project.ids(TABLE)
-        if self._id not in ids and (self._id is not None or ids):  # deleted, undone, or the first added
-            self.set_irregularity(None)
-            return
-        self.chooser.set_choices([(i, i) for i in ids], self._id)
-        row = self._row()
+    def _show(self, row: dict | None) -> None:
+        """The page, messages and plot of ``row``."""
         problems = self.controller.problems_of(TABLE, self._id) if row is not None else {}
         inline = ()
         if row is None:
@@ -463,8 +304,7 @@ class IrregularityEditor(LazyRefresh, RowEditor, QWidget):
         self._draw(profile, row is not None and row.get("kind") == "points")
         lines = [f"{field}: {text}" if field else text for field, text in problems.items() if field not in inline]
         lines += [e for e in errors if not problems]
-        self.problems_label.setText("\n".join(lines))
-        self.problems_label.setVisible(bool(lines))
+        self._show_problems(lines)
 
     def _draw(self, profile: Irregularity | None, markers: bool) -> None:
         """Plot ``profile`` (and its points if ``markers`` and not too many) and the preview, if any."""
@@ -481,13 +321,10 @@ class IrregularityEditor(LazyRefresh, RowEditor, QWidget):
 
     # ---- editing ---------------------------------------------------------------------------------
     def _insert(self, row: dict) -> str | None:
-        """Add ``row`` as a new irregularity (one undo step) and show it; its id, or None if refused."""
-        rid = next_id(self.controller.project, TABLE)
-        if not self.controller.push(InsertRows(TABLE, None, [{"id": rid, **row}])):
-            return None
+        """Add ``row`` as a new irregularity and show it without the preview (see
+        :meth:`PointsRowEditor._insert`)."""
         self._preview = None
-        self.set_irregularity(rid)
-        return rid
+        return super()._insert(row)
 
     def new_points(self) -> str | None:
         """Add a flat 'points' irregularity (cubic) and show it; returns its id."""
@@ -505,7 +342,7 @@ class IrregularityEditor(LazyRefresh, RowEditor, QWidget):
         row = self._row()
         if row is None or row.get("kind") != "points":
             return self._insert({"kind": "points", "points": points, "interpolation": "cubic"}) is not None
-        return self.controller.push(_replace_points(self._id, points, f"Import {Path(path).name} into {self._id}"))
+        return self.controller.push(replace_points(TABLE, self._id, points, f"Import {Path(path).name} into {self._id}"))
 
     def _import_dialog(self) -> None:
         path, _ = QFileDialog.getOpenFileName(self, "Import irregularity points (s, r in m)", "",

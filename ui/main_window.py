@@ -5,7 +5,7 @@ across versions): the project tree on the left (``projectTreeDock``), the
 properties of the selection on the right (``propertiesDock``), the
 spreadsheets of every table at the bottom (``spreadsheetsDock``) beside the run
 log (``logDock``); the centre holds the model view, the editors (vehicles,
-trains, irregularities, analyses), the speed sweeps and the results as tabs.
+trains, irregularities, speed profiles, analyses), the speed sweeps and the results as tabs.
 
 Files: New, Open, Open example, Open recent, Save, Save As; the title shows
 the file and ``[*]`` when the undo stack is not at its clean (saved) state;
@@ -39,6 +39,7 @@ from .model_view import ModelView
 from .project_tree import ProjectTree, PropertiesPanel
 from .results_view import ResultsView
 from .run_worker import RunController, RunStatus
+from .speed_profile_editor import SpeedProfileEditor
 from .sweep_view import SweepView
 from .table_model import TableModel, TableView
 from .train_editor import TrainEditor
@@ -48,7 +49,7 @@ APP_NAME = "VTSI"
 MAX_RECENT = 8
 FILE_FILTER = "VTSI projects (*.vtsi.json *.json);;All files (*)"
 EDITOR_TABS = (("vehicles", "Vehicles"), ("trains", "Trains"), ("irregularities", "Irregularities"),
-               ("analyses", "Analyses"))
+               ("speed_profiles", "Speed profiles"), ("analyses", "Analyses"))
 
 
 class Dialogs:
@@ -103,7 +104,8 @@ class MainWindow(QMainWindow):
         self.run.confirm_large = lambda size: self.ask.large_run(size)
         self.results_view = ResultsView(c, self.run)
         self.editors = {"vehicles": VehicleEditor(c), "trains": TrainEditor(c),
-                        "irregularities": IrregularityEditor(c), "analyses": AnalysisEditor(c)}
+                        "irregularities": IrregularityEditor(c), "speed_profiles": SpeedProfileEditor(c),
+                        "analyses": AnalysisEditor(c)}
         self.centre = QTabWidget()
         self.centre.setObjectName("centreTabs")
         self.centre.addTab(self.model_view, "Model")
