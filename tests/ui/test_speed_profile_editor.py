@@ -211,6 +211,17 @@ def test_a_point_at_rest_between_moving_ones_is_passed_through(editor):
     assert widget.points_curve.getData()[0].size == 3
 
 
+def test_csv_import_without_a_profile_adds_one_by_time(editor, tmp_path):
+    """With no speed profile in the project, an import adds a valid one by time holding the file's points."""
+    controller, widget = editor
+    path = tmp_path / "v.txt"
+    path.write_text("0 10\n5 20\n", encoding="utf-8")
+    assert widget.import_csv(path)
+    rid = widget.current_id()
+    assert controller.project.find("speed_profiles", rid) == {"id": rid, "by": "time", "points": [[0.0, 10.0], [5.0, 20.0]]}
+    assert controller.problems_of("speed_profiles", rid) == {}
+
+
 def test_the_editor_follows_the_shared_selection_and_edits_from_elsewhere(editor):
     """Selecting a profile elsewhere shows it; an edit of its points elsewhere redraws the plot."""
     controller, widget = editor
