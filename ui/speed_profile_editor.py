@@ -176,6 +176,7 @@ class SpeedProfileEditor(PointsRowEditor):
         px, pv = marked_points(table)
         if px.size <= MAX_MARKERS:
             self.points_curve = self.plot.add_markers(px, pv * KMH_PER_MS, "points", PALETTE[0], "o")
+        self.plot.plot.setYRange(0.0, 1.1 * max(float(v.max()) * KMH_PER_MS, 1.0))  # speeds read from 0
 
     # ---- editing ---------------------------------------------------------------------------------
     def new_profile(self) -> str | None:
