@@ -223,12 +223,21 @@ def _pixel(view, x, y) -> QPoint:
 
 
 def _fit_and_settle(qtbot, view) -> None:
-    """Fit the view and let every pending layout and range update run before pixels are mapped
-    (on a loaded machine a resize can still be queued after the window is exposed)."""
-    view.fit()
-    qtbot.wait(50)
-    view.fit()
-    qtbot.wait(10)
+    """Fit the view until the data-to-pixel mapping stops changing between two fits with events
+    processed in between: every pending layout and range update has run before pixels are mapped
+    (on a loaded machine a resize can still be queued after the window is exposed, and one wait of
+    a fixed length is not always enough)."""
+    last = []
+
+    def settled() -> bool:
+        view.fit()
+        qtbot.wait(20)
+        now = (_pixel(view, 0.0, 0.0), _pixel(view, 30.0, 1.0))
+        same = bool(last) and now == last[-1]
+        last.append(now)
+        return same
+
+    qtbot.waitUntil(settled, timeout=10000)
 
 
 def test_mouse_click_selects(qtbot, l_view):
