@@ -11,7 +11,6 @@ import json
 import os
 import random
 import sys
-import time
 
 import pytest
 
@@ -19,7 +18,7 @@ from app.cli import main
 from projects.errors import ProjectError
 from projects.document import Project, empty_document
 from projects.examples import example_path, list_examples
-from projects.fileio import MAX_DEPTH, STALE_TEMPORARY_S, load_project, loads_project, save_project
+from projects.fileio import MAX_DEPTH, load_project, loads_project, save_project
 from projects.validation import check
 
 REPLACEMENTS = (None, True, -1, 0, 1e308, -1e308, float("nan"), float("inf"), "", "x" * 200, "\udc80", [], {},
@@ -122,7 +121,7 @@ def test_a_save_removes_stale_temporaries_of_killed_saves(tmp_path):
     paths = {k: tmp_path / n for k, n in names.items()}
     for p in paths.values():
         p.write_text("partial")
-    past = time.time() - STALE_TEMPORARY_S - 60
+    past = 0.0  # the epoch: older than STALE_TEMPORARY_S whatever the clock says
     os.utime(paths["old"], (past, past))
     save_project(Project(empty_document()), target)
     gone = {k for k, p in paths.items() if not p.exists()}
