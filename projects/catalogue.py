@@ -357,16 +357,18 @@ def _sweep_constant_speeds(good, value, scope):
     return out[:MAX_ITEM_PROBLEMS]
 
 
-def _sweep_sections_on_one_track(good, value, scope):
-    """``sweep.sections`` with every train on the analysis's track: the static correction of the
-    section effects (:class:`solver.effects.RunEffects`) is of that track's influence lines."""
-    sweep, track = good.get("sweep"), good.get("track")
-    elsewhere = list(dict.fromkeys(show(o.get("track")) for o in _others(value) if o.get("track") != track))
-    if sweep is None or not sweep.get("sections") or not elsewhere or track is None:
+def _sweep_sections_for_one_train(good, value, scope):
+    """``sweep.sections`` only without ``other_trains``: a section's φ′_dyn and design value
+    (EN 1991-2 6.4.6.5(3), to verify) compare one train's dynamic effect with its static crawl over
+    the analysis's track (:class:`solver.effects.RunEffects`, :func:`solver.sweep.static_crawl`); a
+    scenario would need the static effects of all its trains where the run has them, on every track
+    (not built: the deck's DAF has it, :func:`solver.sweep.scenario_static`)."""
+    sweep = good.get("sweep")
+    if sweep is None or not sweep.get("sections") or not _others(value):
         return []
-    return [("sweep", f"sections: the effects at sections are corrected on the analysis's track '{track}' only, "
-                      f"but other trains run on {', '.join(elsewhere)}; accepted: no sections, or every "
-                      f"other train on track '{track}'", ("sections",))]
+    return [("sweep", "sections: the effects at sections are assessed for one train (φ′_dyn against its own static "
+                      "crawl), and this analysis has other_trains; accepted: no sections in a traffic scenario "
+                      "(sweep each train alone for its sections)", ("sections",))]
 
 
 #: The entries of ``bridge`` that size a modal model (one of them needed with 'modal').
@@ -865,7 +867,7 @@ ANALYSIS = _spec("analysis", "analysis", {
                         tip="further trains of the scenario, each on its track with its own speed, direction and "
                             "start (e.g. two trains meeting on a double-track bridge)"),
     "sweep": opt(Object(f"an object {{{', '.join(SWEEP.fields)}}}", spec=SWEEP), column=False),
-}, (_speed_needs_duration, _run_timing, _speed_limits, _sweep_constant_speeds, _sweep_sections_on_one_track))
+}, (_speed_needs_duration, _run_timing, _speed_limits, _sweep_constant_speeds, _sweep_sections_for_one_train))
 DESIGN_LIMIT = _spec("design_limit", "design limit", {
     "id": ID_FIELD, "quantity": req(one_of(*LIMIT_QUANTITIES), header="Quantity"),
     "limit": req(Check(f"a finite number > 0, in the quantity's SI unit ({LIMIT_UNITS}, or × line speed for "

@@ -19,9 +19,9 @@ reference of a scenario case's DAF is the same traffic at rest: every train's st
 run has them at each step, quasi-statically (:func:`solver.sweep.scenario_static`, per case: the
 speeds decide where the trains meet); a single train's stays its static crawl
 (:func:`static_displacements`, once per train).
-The deck is measured on the joints of every train's track (:func:`deck_joints`); ``sections`` need
-every other train on the analysis's track (validation), since their static correction
-(:class:`solver.effects.RunEffects`) uses that track's influence lines.
+The deck is measured on the joints of every train's track (:func:`deck_joints`); ``sections`` are
+refused in a scenario (validation): a section's φ′_dyn compares one train's effect with its own
+static crawl (:class:`solver.effects.RunEffects`).
 
 The modules, by what they hold (each one's docstring says more):
 

@@ -137,11 +137,9 @@ BAD = {
     "sweep of an accelerating train": (lambda d: (d["analyses"][0].update(sweep={"speeds": [20.0], "speed_of": "all"}),
                                                   d["analyses"][0]["other_trains"][0].update(speed_profile=None)),
                                        ("analysis", "run", "sweep", ()), "other train 2 has acceleration -1.5"),
-    "sections with a train on another track": (
-        lambda d: (d["tracks"].append({"id": "T2", "members": ["M1", "M2"]}),
-                   d["analyses"][0]["other_trains"][1].update(track="T2"),
-                   d["analyses"][0].update(sweep={"speeds": [20.0], "sections": [{"member": "M2", "end": "j"}]})),
-        ("analysis", "run", "sweep", ("sections",)), "corrected on the analysis's track 'T' only"),
+    "sections in a scenario": (
+        lambda d: d["analyses"][0].update(sweep={"speeds": [20.0], "sections": [{"member": "M2", "end": "j"}]}),
+        ("analysis", "run", "sweep", ("sections",)), "assessed for one train"),
     "sweep speed_of": (lambda d: d["analyses"][0].update(sweep={"speeds": [20.0], "speed_of": "every"}),
                        ("analysis", "run", "sweep", ("speed_of",)), "'first' or 'all'"),
 }
