@@ -56,7 +56,8 @@ class Compiled:
     """One analysis of a project, compiled for the solver, with the id ↔ index maps.
 
     analysis : the solver :class:`~solver.analysis.Analysis` (frozen; pass it to ``solver.run``).
-    project_hash : ``Project.content_hash()`` of the document it came from (stale-results check).
+    project_hash : ``Project.content_hash()`` of the document it came from.
+    run_hash : ``Project.run_hash(analysis_id)``: what the run depends on (stale-results check).
     analysis_id, track_id, train_id, irregularity_id (or None) : the ids used.
     joint_ids : bridge joint index → id (all joints, table order).
     member_ids : bridge frame-member index → id (members of type "beam", table order).
@@ -93,6 +94,7 @@ class Compiled:
     irregularity_id: str | None = None
     warnings: tuple[str, ...] = ()
     train_names: tuple[str, ...] = ()
+    run_hash: str = ""
 
     @cached_property
     def _joint_lookup(self) -> dict[str, int]:
@@ -325,7 +327,7 @@ def _compile(project: Project, analysis_id) -> Compiled:
 
     joint_ids, member_ids = tables.ids.structure.get("joint", []), tables.ids.structure.get("member", [])
     return Compiled(
-        analysis=analysis, project_hash=project.content_hash(), analysis_id=aid,
+        analysis=analysis, project_hash=project.content_hash(), run_hash=project.run_hash(aid), analysis_id=aid,
         joint_ids=tuple(joint_ids), member_ids=tuple(member_ids),
         truss_ids=tuple(tables.ids.structure.get("truss", [])),
         **run_labels(names, [train, *(r.train for r in others)]),

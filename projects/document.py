@@ -28,6 +28,16 @@ TABLES = (
 SETTINGS = {"name": "", "description": "", "self_weight": True, "damping": None}
 
 
+#: Top-level keys of a document that no single run depends on (:meth:`Project.run_hash`; the
+#: analyses are kept, reduced to the run's own row without its sweep).
+NOT_IN_A_RUN = ("name", "description", "assessment", "design_limits", "analyses")
+
+
+def _sha256(data) -> str:
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
 def empty_document(name: str = "") -> dict:
     """A new, valid, empty document of the current schema version."""
     data = {"format": FORMAT, "schema_version": SCHEMA_VERSION, **copy.deepcopy(SETTINGS)}
@@ -72,6 +82,16 @@ class Project:
         return Project(copy.deepcopy(self.data))
 
     def content_hash(self) -> str:
-        """SHA-256 of the canonical JSON (sorted keys): results files store it to detect stale results."""
-        text = json.dumps(self.data, sort_keys=True, separators=(",", ":"), allow_nan=False)
-        return hashlib.sha256(text.encode("utf-8")).hexdigest()
+        """SHA-256 of the canonical JSON (sorted keys): results files store it (the document a run
+        came from)."""
+        return _sha256(self.data)
+
+    def run_hash(self, analysis_id) -> str:
+        """SHA-256 of what one run of analysis ``analysis_id`` depends on: the document without
+        :data:`NOT_IN_A_RUN` (its name and description, the EN assessment settings and design limits,
+        the other analyses, this analysis's ``sweep``). Results are stale when it changes: editing a
+        sweep's speeds or a design limit does not make a single run's results stale."""
+        data = {k: v for k, v in self.data.items() if k not in NOT_IN_A_RUN}
+        data["analyses"] = [{k: v for k, v in row.items() if k != "sweep"} for row in self.table("analyses")
+                            if isinstance(row, dict) and row.get("id") == analysis_id]
+        return _sha256(data)

@@ -12,7 +12,8 @@ file. :func:`export_csv` writes one CSV per series with unit-labelled headers;
 
 File layout (``format`` = "vtsi-results", ``format_version`` = 1; SI units, see ``UNITS``)::
 
-    /                    attrs: format, format_version, project_hash, analysis_id, project_name, created
+    /                    attrs: format, format_version, project_hash, run_hash (what the run depends on:
+                         ``Project.run_hash``; absent in older files), analysis_id, project_name, created
                          (UTC ISO 8601), solver_version, units, dt, speed, valid
     /ids/joints          every bridge joint id (row k = solver joint k); /ids/members: every beam member id
     /time/t, /time/t_half
@@ -165,6 +166,7 @@ class ResultsFile:
     wheel_train: np.ndarray | None = None
     axle_train: np.ndarray | None = None
     train_names: tuple[str, ...] = ()
+    run_hash: str = ""
 
     def __post_init__(self):
         """One train ("train 1") where the trains are left out (results of versions before traffic
@@ -192,7 +194,7 @@ class ResultsFile:
         wm = np.asarray(results.wheel_member, dtype=np.int64)  # frame index = row of member_ids
         a = compiled.analysis
         return cls(
-            project_hash=compiled.project_hash, analysis_id=compiled.analysis_id,
+            project_hash=compiled.project_hash, run_hash=compiled.run_hash, analysis_id=compiled.analysis_id,
             project_name=str(project.data.get("name", "")) if project is not None else "",
             created=datetime.now(timezone.utc).isoformat(timespec="seconds"), solver_version=_solver_version(),
             units=UNITS, dt=float(a.dt), speed=float(a.speed), joint_ids=joint_ids, member_ids=member_ids,
@@ -258,8 +260,12 @@ class ResultsFile:
             return None
 
     def is_stale(self, project) -> bool:
-        """True when ``project`` (a :class:`~projects.document.Project`) is not the one these results came
-        from (its content hash differs)."""
+        """True when ``project`` (a :class:`~projects.document.Project`) would not run as these results
+        did: its :meth:`~projects.document.Project.run_hash` of the analysis differs (editing a sweep,
+        the assessment or a design limit leaves a single run's results current); for a file written
+        before run hashes, when its content hash differs."""
+        if self.run_hash:
+            return project.run_hash(self.analysis_id) != self.run_hash
         return project.content_hash() != self.project_hash
 
     def joint_history(self, joint_id: str, component: str = "uz", quantity: str = "u") -> np.ndarray:
@@ -353,6 +359,7 @@ def _write(f, rf: ResultsFile) -> None:
     a = f.attrs
     a["format"], a["format_version"] = FORMAT, FORMAT_VERSION
     a["project_hash"], a["analysis_id"], a["project_name"] = rf.project_hash, rf.analysis_id, rf.project_name
+    a["run_hash"] = rf.run_hash
     a["created"], a["solver_version"], a["units"] = rf.created, rf.solver_version, rf.units
     a["dt"], a["speed"], a["valid"] = rf.dt, rf.speed, rf.valid
     g = f.create_group("ids")
@@ -497,7 +504,7 @@ def _read(f) -> ResultsFile:
     else:
         roles, car = _roles_from_labels(labels)
     return ResultsFile(
-        project_hash=_text(a["project_hash"]), analysis_id=_text(a["analysis_id"]),
+        project_hash=_text(a["project_hash"]), run_hash=_text(a.get("run_hash", "")), analysis_id=_text(a["analysis_id"]),
         project_name=_text(a.get("project_name", "")), created=_text(a["created"]),
         solver_version=_text(a.get("solver_version", "")), units=_text(a.get("units", UNITS)),
         dt=float(a["dt"]), speed=float(a["speed"]),

@@ -58,9 +58,9 @@ class Dialogs:
     def __init__(self, window):
         self.window = window
 
-    def save_changes(self, name: str) -> str:
-        """'save', 'discard' or 'cancel'."""
-        answer = QMessageBox.question(self.window, APP_NAME, f"Save the changes to {name}?",
+    def save_changes(self, name: str, what: str = "the changes") -> str:
+        """'save', 'discard' or 'cancel' (``what``: "the changes", "the results", or both)."""
+        answer = QMessageBox.question(self.window, APP_NAME, f"Save {what} of {name}?",
                                       QMessageBox.Save | QMessageBox.Discard | QMessageBox.Cancel)
         return {QMessageBox.Save: "save", QMessageBox.Discard: "discard"}.get(answer, "cancel")
 
@@ -320,13 +320,18 @@ class MainWindow(QMainWindow):
 
     # ---- files ----------------------------------------------------------------------------------
     def _may_discard(self) -> bool:
-        """True if the current document may be replaced (saved, or the user said so)."""
-        if not self.controller.is_modified:
-            return True
-        answer = self.ask.save_changes(self.controller.path.name if self.controller.path else "untitled")
-        if answer == "save":
-            return self.save()
-        return answer == "discard"
+        """True if the current document may be replaced (saved, or the user said so): its unsaved
+        changes, and results kept in memory only (an untitled project's or a bundled example's run),
+        which saving the project under a name would keep."""
+        name = self.controller.path.name if self.controller.path else "untitled"
+        if self.controller.is_modified or self.run.unsaved_results:
+            what = "the changes" if not self.run.unsaved_results else \
+                "the results" if not self.controller.is_modified else "the changes and the results"
+            answer = self.ask.save_changes(name, what)
+            if answer == "save":
+                return self.save()  # an untitled project or a bundled example: Save As, its results beside
+            return answer == "discard"
+        return True
 
     def new_project(self) -> bool:
         if not self._may_discard():
@@ -404,6 +409,7 @@ class MainWindow(QMainWindow):
             return False
         self._add_recent(path)
         self.show_message(f"saved {path}")
+        self.run.report_stale_unsaved()
         return True
 
     def recent_files(self) -> list[str]:

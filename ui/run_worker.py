@@ -454,6 +454,22 @@ class RunController(WorkerController):
 
 
     # ---- results ------------------------------------------------------------------------------------
+    @property
+    def unsaved_results(self) -> bool:
+        """Results of an analysis's own run that are in memory only (an untitled project or a bundled
+        example: nowhere to write them yet) and still current: replacing the document loses them."""
+        rf = self.current_results
+        return rf is not None and rf.path is None and self.current_case is None and not self.stale
+
+    def report_stale_unsaved(self) -> None:
+        """After the project was saved: say so when the results of its run stayed in memory because
+        the model changed since that run (stale results are not written beside a project they do not
+        belong to)."""
+        rf = self.current_results
+        if rf is not None and rf.path is None and self.current_case is None and self.stale:
+            self._say("warning", f"the results of analysis '{rf.analysis_id}' were not saved with the project: "
+                                 "the model changed since that run (they are stale); run it again to keep results")
+
     def _set_results(self, rf: ResultsFile | None, case: SweepCase | None = None) -> None:
         self.current_results, self.current_case = rf, case
         self.resultsChanged.emit(rf)

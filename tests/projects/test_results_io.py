@@ -372,3 +372,29 @@ def test_unilateral_contact_loss_round_trip_and_summary(tmp_path):
         assert "loss of contact (unilateral contact): 2 intervals" in text
         assert "wheel 2 lifts off at t = 0.0100 s" in text and "impact force 250 kN" in text
         assert "still in flight" in text
+
+
+def test_run_hash_ignores_what_a_single_run_does_not_depend_on(runs):
+    """Project.run_hash(analysis): unchanged by the project's name and description, a sweep, the
+    assessment settings, design limits and other analyses; changed by the analysis's own fields and
+    by the model (issue 13 item 4: a sweep edit made a single run's results stale and they were
+    then not saved). Results written now carry it, and is_stale follows it."""
+    project, done = runs
+    compiled, results = done["run"]
+    rf = ResultsFile.from_results(compiled, results, project)
+    aid = compiled.analysis_id
+    base = project.run_hash(aid)
+    assert rf.run_hash == base and not rf.is_stale(project)
+    for change in (lambda d: d.update(name="renamed", description="x"),
+                   lambda d: d.update(assessment={"continuous": True}),
+                   lambda d: d.update(design_limits=[{"id": "L", "quantity": "deck_acceleration", "limit": 2.0}]),
+                   lambda d: next(a for a in d["analyses"] if a["id"] == aid).update(sweep={"speeds": [10.0]}),
+                   lambda d: d["analyses"].append({"id": "another", "train": "x", "track": "y", "speed": 1, "dt": 1})):
+        p = project.copy()
+        change(p.data)
+        assert p.run_hash(aid) == base and not rf.is_stale(p)
+    for change in (lambda d: next(a for a in d["analyses"] if a["id"] == aid).update(dt=1e-4),
+                   lambda d: d["joints"][0].update(z=1.0)):
+        p = project.copy()
+        change(p.data)
+        assert p.run_hash(aid) != base and rf.is_stale(p)

@@ -337,3 +337,49 @@ def test_the_tree_follows_renames_and_problem_markers(window):
     assert joints.text(0) == "Joints (301)" and members.text(0) == "Members (300)  ⚠"
     w.controller.undo_stack.undo()
     assert joints.child(0).text(0) == "J0" and members.text(0) == "Members (300)"
+
+
+def test_a_sweep_edit_keeps_the_run_current_and_save_as_keeps_its_results(window, tmp_path):
+    """Issue 13 item 4: a bundled example's run is in memory only; changing its sweep's speeds does
+    not make the single run stale (Project.run_hash leaves the sweep out), and Save As writes the
+    results beside the new project file, where reopening finds them current."""
+    from projects.results_io import load_results, results_path_for
+
+    target = tmp_path / "beam.vtsi.json"
+    w = window("ss-beam-moving-force", save_path=str(target))
+    assert w.run.run_blocking() and w.run.unsaved_results
+    row = w.controller.project.table("analyses")[0]
+    w.controller.push(SetCell("analyses", row["id"], ("sweep", "speeds"), [30.0, 40.0]))
+    assert not w.run.stale
+    assert w.save()
+    saved = load_results(results_path_for(target))
+    assert not saved.is_stale(load_project(target)) and not w.run.unsaved_results
+
+
+def test_new_asks_before_discarding_results_kept_in_memory_only(window):
+    """Issue 13 item 4: an unmodified bundled example with the results of a run in memory: File →
+    New asks (save_changes, naming the results); "cancel" keeps document and results."""
+    w = window("ss-beam-sprung-mass", save_changes="cancel")
+    assert w.run.run_blocking() and not w.controller.is_modified and w.run.unsaved_results
+    assert not w.new_project()
+    assert w.ask.asked == ["save_changes"] and w.run.current_results is not None
+    w.ask.answers["save_changes"] = "discard"
+    assert w.new_project() and w.run.current_results is None
+
+
+def test_a_real_model_change_leaves_stale_results_unsaved_with_a_warning(window, tmp_path):
+    """A change the run depends on (a joint moved) makes the in-memory results stale: Save As does
+    not write them beside the project, and the log says why."""
+    from ui.log_panel import LogPanel
+
+    from projects.results_io import results_path_for
+
+    target = tmp_path / "beam.vtsi.json"
+    w = window("ss-beam-moving-force", save_path=str(target))
+    assert w.run.run_blocking()
+    w.run.log = LogPanel()
+    w.run.attach_log(w.run.log)
+    w.controller.push(SetCell("joints", "J1", "z", 0.01))
+    assert w.run.stale and w.save()
+    assert not results_path_for(target).exists()
+    assert "were not saved with the project" in w.run.log.toPlainText()
