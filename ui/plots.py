@@ -224,15 +224,16 @@ class PlotPanel(QWidget):
             self.cursor.setValue(float(x))
 
     def readout(self, x: float, y: float | None = None) -> str:
-        """The readout text at ``x`` (and the mouse's ``y``): each curve's value at its nearest sample."""
-        parts = [f"{self.x_label} = {x:.6g} {self.x_unit}".rstrip()]
+        """The readout text at ``x`` (and the mouse's ``y``): each curve's value at its nearest sample,
+        four significant digits with the unit (the CSV export keeps every digit)."""
+        parts = [f"{self.x_label} = {x:.5g} {self.x_unit}".rstrip()]
         if y is not None:
-            parts.append(f"cursor {y:.6g} {self.y_unit}".rstrip())
+            parts.append(f"cursor {y:.4g} {self.y_unit}".rstrip())
         for c in self._curves[:_READOUT_CURVES]:
             cx, cy = c.data()
             if cx.size:
                 k = int(np.argmin(np.abs(cx - x)))
-                parts.append(f"{c.name}: {cy[k]:.6g}")
+                parts.append(f"{c.name}: {cy[k]:.4g} {self.y_unit}".rstrip())
         if len(self._curves) > _READOUT_CURVES:
             parts.append("…")
         return " | ".join(parts)
@@ -280,18 +281,26 @@ class PlotPanel(QWidget):
         return write_series_csv(path, self.columns())
 
     def export_image(self, path) -> Path:
-        """Save the plot as PNG (``.png``, :data:`PNG_WIDTH` px wide) or SVG (``.svg``). Raises
-        ValueError for another suffix, OSError when the file was not written."""
+        """Save the plot as PNG (``.png``, :data:`PNG_WIDTH` px wide) or SVG (``.svg``), without the
+        mouse's crosshair. Raises ValueError for another suffix, OSError when the file was not
+        written."""
         path = Path(path)
         suffix = path.suffix.lower()
-        if suffix == ".svg":
-            self._export_svg(path)
-        elif suffix == ".png":
-            exporter = ImageExporter(self.plot)
-            exporter.parameters()["width"] = PNG_WIDTH
-            exporter.export(str(path))
-        else:
+        if suffix not in (".svg", ".png"):
             raise ValueError(f"'{path.name}': save a plot as .png or .svg")
+        shown = self._vline.isVisible(), self._hline.isVisible()
+        self._vline.setVisible(False)  # the mouse's crosshair is not part of the figure
+        self._hline.setVisible(False)
+        try:
+            if suffix == ".svg":
+                self._export_svg(path)
+            else:
+                exporter = ImageExporter(self.plot)
+                exporter.parameters()["width"] = PNG_WIDTH
+                exporter.export(str(path))
+        finally:
+            self._vline.setVisible(shown[0])
+            self._hline.setVisible(shown[1])
         if not path.is_file() or path.stat().st_size == 0:
             raise OSError(f"{path}: the image was not written")
         return path

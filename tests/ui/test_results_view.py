@@ -233,13 +233,15 @@ def test_peaks_and_wheel_member_tables(view_for):
 
 
 def test_crosshair_readout_names_each_curve_at_the_nearest_sample(view_for):
+    """Each curve's value at its nearest sample, four significant digits with the unit (issue 13
+    item 7: nine digits, no units)."""
     view = view_for("paper-two-span")
     rf = view.results
     panel = view.panel("lambda")
     k = 100
     text = panel.readout(rf.t_half[k] + 0.2 * rf.dt, 150.0)
-    assert text.startswith(f"t = {rf.t_half[k]+0.2 * rf.dt:.6g} s | cursor 150 kN")
-    assert f"car 2: wheel 3: {rf.lam[k, 6] / 1e3:.6g}" in text
+    assert text.startswith(f"t = {rf.t_half[k]+0.2 * rf.dt:.5g} s | cursor 150 kN")
+    assert f"car 2: wheel 3: {rf.lam[k, 6] / 1e3:.4g} kN" in text
     assert panel.plot.ctrl.downsampleCheck.isChecked() and panel.plot.ctrl.clipToViewCheck.isChecked()
 
 
@@ -279,3 +281,23 @@ def test_a_long_readout_does_not_widen_the_window(qtbot):
     text = panel.readout_label.text()
     assert len(text) > 200 and panel.readout_label.toolTip() == text     # 8 curves named, then "…"
     assert panel.minimumSizeHint().width() == before <= 600
+
+
+def test_an_exported_image_leaves_the_crosshair_out(view_for, tmp_path, monkeypatch):
+    """Issue 13 item 7: the mouse's crosshair, shown while the mouse is over the plot, is hidden
+    while the image is rendered (here an SVG) and shown again afterwards."""
+    view = view_for("paper-two-span")
+    panel = view.panel("lambda")
+    panel._vline.setVisible(True)
+    panel._hline.setVisible(True)
+    seen = []
+    real = panel._export_svg
+
+    def spy(path):
+        seen.append((panel._vline.isVisible(), panel._hline.isVisible()))
+        real(path)
+
+    monkeypatch.setattr(panel, "_export_svg", spy)
+    panel.export_image(tmp_path / "lambda.svg")
+    assert seen == [(False, False)]
+    assert panel._vline.isVisible() and panel._hline.isVisible()
