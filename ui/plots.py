@@ -101,6 +101,9 @@ class Curve:
 class PlotPanel(QWidget):
     """A plot with legend, crosshair readout, cursor line, peak downsampling and CSV/PNG/SVG export.
 
+    The legend can be dragged off the data (pyqtgraph's legends move with the mouse) or hidden
+    from the plot's context menu ("Show legend", ``legend_action``).
+
     ``x_label``/``x_unit`` and ``y_label``/``y_unit`` label the axes and the CSV headers
     ("t (s)", "λ (kN)"). ``time_axis`` panels take part in the animation cursor.
 
@@ -323,6 +326,10 @@ class PlotPanel(QWidget):
     def _add_menu_actions(self) -> None:
         menu = self.plot.vb.menu
         menu.addSeparator()
+        self.legend_action = menu.addAction("Show legend")
+        self.legend_action.setCheckable(True)
+        self.legend_action.setChecked(True)
+        self.legend_action.toggled.connect(self.legend.setVisible)
         menu.addAction("Export curves as CSV…", self.ask_export_csv)
         menu.addAction("Save plot as PNG or SVG…", self.ask_export_image)
 

@@ -301,3 +301,14 @@ def test_an_exported_image_leaves_the_crosshair_out(view_for, tmp_path, monkeypa
     panel.export_image(tmp_path / "lambda.svg")
     assert seen == [(False, False)]
     assert panel._vline.isVisible() and panel._hline.isVisible()
+
+
+def test_the_legend_can_be_hidden_from_the_plot_menu(view_for):
+    """Issue 13 item 7 (legends on top of the data): the context menu's "Show legend" hides and
+    shows the legend."""
+    panel = view_for("paper-two-span").panel("lambda")
+    assert panel.legend.isVisible() and panel.legend_action.isChecked()
+    panel.legend_action.setChecked(False)
+    assert not panel.legend.isVisible()
+    panel.legend_action.setChecked(True)
+    assert panel.legend.isVisible()
