@@ -23,9 +23,9 @@ import math
 from dataclasses import dataclass
 from typing import Any, Callable, Sequence
 
-from PySide6.QtCore import QAbstractTableModel, QItemSelectionModel, QModelIndex, Qt
+from PySide6.QtCore import QAbstractTableModel, QItemSelectionModel, QModelIndex, Qt, Signal
 from PySide6.QtGui import QBrush, QColor, QGuiApplication, QKeySequence
-from PySide6.QtWidgets import QAbstractItemView, QHeaderView, QMenu, QTableView
+from PySide6.QtWidgets import QAbstractItemView, QHeaderView, QMenu, QTableView, QToolTip
 
 from projects.changes import EVERYTHING, Change, row_key
 from projects.commands import UNSET, Command, DeleteRows, InsertRows, Macro, PasteBlock, RenameId, SetCell
@@ -284,7 +284,12 @@ class TableModel(QAbstractTableModel):
     change that does not touch the model's rows, and resets only when the number
     of rows changed (so the view keeps its selection otherwise); ``refresh()``
     re-reads everything.
+
+    ``refused(row, column, message)``: a typed or pasted text did not parse (the edit is refused and
+    the message also goes to ``controller.message``); the view shows it at the cell.
     """
+
+    refused = Signal(int, int, str)
 
     def __init__(self, controller, adapter: RowsAdapter, parent=None):
         super().__init__(parent)
@@ -385,7 +390,9 @@ class TableModel(QAbstractTableModel):
             try:
                 edits.append((r, column, column.parse(text)))
             except ValueError as error:
-                self.controller.message.emit(f"{self._where(r)}, {column.header}: {error}")
+                message = f"{self._where(r)}, {column.header}: {error}"
+                self.controller.message.emit(message)
+                self.refused.emit(r, c, message)
                 return False
         if not edits:
             return False
@@ -427,7 +434,8 @@ def from_tsv(text: str) -> list[list[str]]:
 class TableView(QTableView):
     """A spreadsheet: Ctrl+C copies the selection as tab-separated text, Ctrl+V pastes a block
     (one undo step, rows added past the end), Insert adds a row, Delete clears the selected cells
-    or, when whole rows are selected (click the row numbers), deletes those rows."""
+    or, when whole rows are selected (click the row numbers), deletes those rows. Text that does not
+    parse is refused with its reason shown at the cell (``show_refusal``)."""
 
     def __init__(self, model: TableModel, parent=None):
         super().__init__(parent)
@@ -440,6 +448,15 @@ class TableView(QTableView):
         self.verticalHeader().setDefaultSectionSize(22)
         self.setContextMenuPolicy(Qt.CustomContextMenu)
         self.customContextMenuRequested.connect(self._menu)
+        model.refused.connect(self.show_refusal)
+        self.refusal = ""  # the last refusal shown at a cell
+
+    def show_refusal(self, row: int, column: int, message: str) -> None:
+        """Show why a typed text was refused as a tooltip at its cell (the cell keeps its old value):
+        a reason only in the status bar went unseen."""
+        self.refusal = message
+        rect = self.visualRect(self.model().index(row, column))
+        QToolTip.showText(self.viewport().mapToGlobal(rect.bottomLeft()), message, self.viewport(), rect, 8000)
 
     def table_model(self) -> TableModel:
         return self.model()

@@ -269,3 +269,15 @@ def test_a_huge_paste_is_refused_with_a_message_and_changes_nothing(qtbot, contr
     assert not view.paste_text("1\t2\t3\n" * 4)
     assert c.project.content_hash() == before and c.undo_stack.count() == 0
     assert got and "more than 10 cells" in got[-1]
+
+
+def test_text_that_does_not_parse_is_refused_with_the_reason_at_the_cell(qtbot, controller_for):
+    """Issue 13 item 10: typing "abc" in a number cell keeps the old value and shows the reason at
+    the cell (the view's ``refusal``, a tooltip there), not only in the status bar."""
+    c = controller_for()
+    view, model = sheet(qtbot, c, "joints")
+    index = model.index(0, col("joints", "x"))
+    before = model.data(index)
+    assert not model.setData(index, "abc")
+    assert model.data(index) == before
+    assert "joints row 1" in view.refusal and "abc" in view.refusal
