@@ -25,7 +25,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (QComboBox, QHBoxLayout, QLabel, QPushButton, QSplitter, QStyledItemDelegate,
                                QVBoxLayout, QWidget)
 
-from projects.commands import UNSET, AddCarToTrain, Macro, RemoveCarFromTrain, SetCell
+from projects.commands import UNSET, AddCarToTrain, InsertRows, Macro, RemoveCarFromTrain, SetCell, next_id
 from projects.errors import Problem, ProjectError
 from projects.vehicle_library import build_train, move_car_command, whole
 from solver.vehicles import Train
@@ -198,7 +198,8 @@ class TrainEditor(LazyRefresh, RowEditor, QWidget):
         self.vehicle = QComboBox()
         self.vehicle.setToolTip("the vehicle Add car adds")
         buttons = {}
-        for name, text, slot in (("add", "Add car", self.add_car), ("remove", "Remove", self.remove_selected),
+        for name, text, slot in (("new", "New train", self.new_train), ("add", "Add car", self.add_car),
+                                 ("remove", "Remove", self.remove_selected),
                                  ("up", "Up", lambda: self.move_selected(-1)),
                                  ("down", "Down", lambda: self.move_selected(1))):
             buttons[name] = QPushButton(text)
@@ -251,8 +252,8 @@ class TrainEditor(LazyRefresh, RowEditor, QWidget):
         fill_combo(self.chooser, ids, self.train_id)
         vehicles = [i for i in project.ids("vehicles") if isinstance(i, str)]
         fill_combo(self.vehicle, vehicles, self.vehicle.currentText() or (vehicles[0] if vehicles else None))
-        for button in self.buttons.values():
-            button.setEnabled(self.train_id is not None)
+        for name, button in self.buttons.items():
+            button.setEnabled(name == "new" or self.train_id is not None)
         self.cars_view.table_model().refresh()
         self.summary.setText(self.summary_text())
 
@@ -272,6 +273,18 @@ class TrainEditor(LazyRefresh, RowEditor, QWidget):
         return self.vehicle.currentText() or None
 
     # ---- edits --------------------------------------------------------------------------------
+    def new_train(self) -> str | None:
+        """Add a train of one car, the vehicle chosen next to Add car (none yet: an empty train, which
+        validation flags until a car is added), and show it; returns its id (issue 13 item 2: the
+        tab had no way to start a train but a spreadsheet row)."""
+        rid = next_id(self.controller.project, self.table)
+        vehicle_id = self.vehicle_to_add()
+        row = {"id": rid, "cars": [] if vehicle_id is None else [{"vehicle": vehicle_id, "gap": 0.0}]}
+        if not self.controller.push(InsertRows(self.table, None, [row])):
+            return None
+        self.choose(rid)
+        return rid
+
     def add_car(self, vehicle_id: str | None = None, gap: float = 0.0, index: int | None = None) -> bool:
         """Add a car (default: the vehicle chosen next to Add car) at ``index`` (None: below the
         selected car, or at the rear)."""

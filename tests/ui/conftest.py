@@ -51,10 +51,11 @@ def settings(qapp, tmp_path):
 @pytest.fixture(autouse=True)
 def no_leaked_windows(qapp):
     yield
-    from PySide6.QtWidgets import QApplication
+    from PySide6.QtWidgets import QApplication, QToolTip
 
+    QToolTip.hideText()  # a tooltip shown by the test (a refused edit's reason) is not a window
     qapp.processEvents()
-    leaked = [w for w in QApplication.topLevelWidgets() if w.isVisible()]
+    leaked = [w for w in QApplication.topLevelWidgets() if w.isVisible() and w.objectName() != "qtooltip_label"]
     for w in leaked:
         w.close()
     assert not leaked, f"visible top-level widgets left open: {[type(w).__name__ for w in leaked]}"

@@ -128,3 +128,28 @@ def test_a_car_that_cannot_be_built_is_reported_not_drawn(editor):
     """A negative mass passes validation (a number) but not the template: the train says so."""
     editor.controller.push(SetCell("vehicles", "paper car", ("parameters", "m_b"), -5.0))
     assert editor.drawing.train is None and "m_b (bogie mass) = -5.0 kg" in editor.drawing.message()
+
+
+def test_new_train_starts_a_train_of_the_chosen_vehicle_even_in_an_empty_project(qtbot):
+    """Issue 13 item 2: the Trains tab starts a train by itself (before, everything was disabled
+    until a spreadsheet row existed): New train in a project with a vehicle adds a one-car train of
+    it and shows it, one undo step; without vehicles it adds an empty train, flagged."""
+    from projects.document import Project
+    from ui.document import DocumentController
+    from ui.train_editor import TrainEditor
+
+    project = Project.new()
+    controller = DocumentController(project)
+    editor = TrainEditor(controller)
+    qtbot.addWidget(editor)
+    assert editor.buttons["new"].isEnabled() and not editor.buttons["add"].isEnabled()
+    rid = editor.new_train()
+    assert controller.project.find("trains", rid)["cars"] == [] and editor.train_id == rid
+    assert any(p.table == "trains" and p.id == rid for p in controller.problems)
+    controller.push(InsertRows("vehicles", None, [{"id": "V", "template": "sprung_mass", "parameters": {}}]))
+    editor.refresh()
+    second = editor.new_train()
+    assert controller.project.find("trains", second)["cars"] == [{"vehicle": "V", "gap": 0.0}]
+    assert editor.train_id == second and editor.buttons["add"].isEnabled()
+    controller.undo_stack.undo()
+    assert controller.project.find("trains", second) is None
