@@ -33,6 +33,7 @@ from .analysis_editor import AnalysisEditor
 from .autosave import DEFAULT_INTERVAL_MS, Autosaver, find_recovery
 from .columns import TITLES, adapter_for
 from .document import DocumentController
+from .help_dialogs import DOCUMENTS, MarkdownDialog, about_text, document_text, shortcuts_text, window_actions
 from .irregularity_editor import IrregularityEditor
 from .log_panel import LogPanel
 from .model_view import ModelView
@@ -145,6 +146,7 @@ class MainWindow(QMainWindow):
         self.statusBar().addWidget(self.status_text, 1)
         self.run_status = RunStatus(self.run)
         self.statusBar().addPermanentWidget(self.run_status)
+        self._help: dict[str, MarkdownDialog] = {}
         self._build_menus()
 
         self.autosaver = Autosaver(c, self.recovery_dir, autosave_ms, self)
@@ -226,12 +228,30 @@ class MainWindow(QMainWindow):
         self.actions["run"] = self._action(analysis, "&Run", self.run_analysis, "F5", "run the current analysis")
         self.actions["cancel"] = self._action(analysis, "&Cancel run", self.run.cancel)
 
+        help_menu = bar.addMenu("&Help")
+        for k, (title, relative) in enumerate(DOCUMENTS):
+            self._action(help_menu, title, lambda t=title, r=relative: self.show_help(t, document_text(r)),
+                         QKeySequence.HelpContents if k == 0 else None)
+        self._action(help_menu, "&Keyboard shortcuts",
+                     lambda: self.show_help("Keyboard shortcuts", shortcuts_text(window_actions(self))))
+        help_menu.addSeparator()
+        self._action(help_menu, "&About vtsi", lambda: self.show_help("About vtsi", about_text()))
+
         tools = self.addToolBar("Main")
         tools.setObjectName("mainToolBar")
         tools.addActions([self.actions[k] for k in ("new", "open", "save")])
         tools.addActions([self._short(self.actions[k], word) for k, word in (("undo", "Undo"), ("redo", "Redo"))])
         tools.addSeparator()
         tools.addAction(self.actions["run"])
+
+    def show_help(self, title: str, markdown: str) -> MarkdownDialog:
+        """Show a Help window (non-modal; one per title, raised when shown again)."""
+        dialog = self._help.get(title)
+        if dialog is None:
+            dialog = self._help[title] = MarkdownDialog(title, markdown, self)
+        dialog.show()
+        dialog.raise_()
+        return dialog
 
     def _short(self, action: QAction, word: str) -> QAction:
         """A toolbar twin of ``action`` (Edit → Undo / Redo) that always reads ``word``: the full

@@ -383,3 +383,27 @@ def test_a_real_model_change_leaves_stale_results_unsaved_with_a_warning(window,
     assert w.run.stale and w.save()
     assert not results_path_for(target).exists()
     assert "were not saved with the project" in w.run.log.toPlainText()
+
+
+def test_the_help_menu_shows_the_guide_the_shortcuts_and_the_versions(window):
+    """Issue 13 item 2 (no Help menu): Help shows the README as the user guide (F1), the project
+    format, the keyboard shortcuts of the window's actions and About with the versions."""
+    from importlib.metadata import version
+
+    w = window()
+    titles = [a.text() for a in w.menuBar().actions()]
+    assert "&Help" in titles
+    help_menu = next(a.menu() for a in w.menuBar().actions() if a.text() == "&Help")
+    entries = [a.text() for a in help_menu.actions() if a.text()]
+    assert entries[:2] == ["User guide", "Project file format"] and "&About vtsi" in entries
+    guide = next(a for a in help_menu.actions() if a.text() == "User guide")
+    guide.trigger()
+    dialog = w._help["User guide"]
+    assert "Quick start" in dialog.browser.toPlainText() and dialog.isVisible()
+    next(a for a in help_menu.actions() if a.text() == "&Keyboard shortcuts").trigger()
+    shortcuts = w._help["Keyboard shortcuts"].browser.toPlainText()
+    assert "Run" in shortcuts and "F5" in shortcuts and "Ctrl+S" in shortcuts
+    next(a for a in help_menu.actions() if a.text() == "&About vtsi").trigger()
+    assert version("numpy") in w._help["About vtsi"].browser.toPlainText()
+    for dialog in w._help.values():
+        dialog.close()
