@@ -30,6 +30,8 @@ from PySide6.QtWidgets import QAbstractItemView, QHeaderView, QMenu, QTableView,
 from projects.changes import EVERYTHING, Change, row_key
 from projects.commands import UNSET, Command, DeleteRows, InsertRows, Macro, PasteBlock, RenameId, SetCell
 
+from .restraint_edit import RESTRAINT_KEYS, RestraintDelegate
+
 INVALID_BRUSH = QBrush(QColor(255, 205, 205))
 READ_ONLY_BRUSH = QBrush(QColor(240, 240, 240))
 
@@ -450,6 +452,9 @@ class TableView(QTableView):
         self.customContextMenuRequested.connect(self._menu)
         model.refused.connect(self.show_refusal)
         self.refusal = ""  # the last refusal shown at a cell
+        for k, column in enumerate(model.adapter.columns):
+            if column.key in RESTRAINT_KEYS:  # a joint's fixed components: check boxes, not letters to learn
+                self.setItemDelegateForColumn(k, RestraintDelegate(self))
 
     def show_refusal(self, row: int, column: int, message: str) -> None:
         """Show why a typed text was refused as a tooltip at its cell (the cell keeps its old value):

@@ -281,3 +281,28 @@ def test_text_that_does_not_parse_is_refused_with_the_reason_at_the_cell(qtbot, 
     assert not model.setData(index, "abc")
     assert model.data(index) == before
     assert "joints row 1" in view.refusal and "abc" in view.refusal
+
+
+def test_a_restraint_is_edited_with_one_check_box_per_component(qtbot, controller_for):
+    """Issue 13 item 2 (restraint codes only learnt from an example): the joints sheet's restraint
+    column edits with check boxes x y z X Y Z (each with its meaning as a tooltip); checking z and X
+    on a free joint stores "zX" (one undo step); the editor shows a stored "xyzX" checked so."""
+    from ui.restraint_edit import RestraintBoxes
+
+    c = controller_for("ss-beam-moving-force")
+    view, model = sheet(qtbot, c, "joints")
+    column = col("joints", "restraint")
+    free = next(r for r, row in enumerate(c.project.table("joints")) if not row.get("restraint"))
+    delegate = view.itemDelegateForColumn(column)
+    index = model.index(free, column)
+    editor = delegate.createEditor(view.viewport(), None, index)
+    assert isinstance(editor, RestraintBoxes) and "rotation about global x" in editor.boxes["X"].toolTip()
+    delegate.setEditorData(editor, index)
+    assert editor.letters() == ""
+    editor.boxes["z"].setChecked(True)
+    editor.boxes["X"].setChecked(True)
+    delegate.setModelData(editor, model, index)
+    assert c.project.table("joints")[free]["restraint"] == "zX" and c.undo_stack.count() == 1
+    pinned = next(r for r, row in enumerate(c.project.table("joints")) if row.get("restraint") == "xyzX")
+    delegate.setEditorData(editor, model.index(pinned, column))
+    assert [b.isChecked() for b in editor.boxes.values()] == [True, True, True, True, False, False]
