@@ -291,13 +291,16 @@ def test_shift_drag_draws_a_box(qtbot, l_view):
     view.resize(600, 400)
     view.show()
     qtbot.waitExposed(view)
-    _fit_and_settle(qtbot, view)
-    a, b = _pixel(view, -1.0, -1.0), _pixel(view, 25.0, 1.0)
     viewport = view.plot.viewport()
-    QTest.mousePress(viewport, Qt.LeftButton, Qt.ShiftModifier, a)
-    for t in np.linspace(0.1, 1.0, 6):
-        QTest.mouseMove(viewport, QPoint(int(a.x() + t * (b.x() - a.x())), int(a.y() + t * (b.y() - a.y()))))
-    QTest.mouseRelease(viewport, Qt.LeftButton, Qt.ShiftModifier, b)
+    for _ in range(5):  # a gesture during which a queued layout moved the view (a loaded machine) is redone
+        _fit_and_settle(qtbot, view)
+        a, b = _pixel(view, -1.0, -1.0), _pixel(view, 25.0, 1.0)
+        QTest.mousePress(viewport, Qt.LeftButton, Qt.ShiftModifier, a)
+        for t in np.linspace(0.1, 1.0, 6):
+            QTest.mouseMove(viewport, QPoint(int(a.x() + t * (b.x() - a.x())), int(a.y() + t * (b.y() - a.y()))))
+        QTest.mouseRelease(viewport, Qt.LeftButton, Qt.ShiftModifier, b)
+        if (_pixel(view, -1.0, -1.0), _pixel(view, 25.0, 1.0)) == (a, b):
+            break
     assert controller.selection == ("members", ["M1", "M2"])
     view.close()
 
