@@ -298,6 +298,7 @@ def test_shift_drag_draws_a_box(qtbot, l_view):
         QTest.mousePress(viewport, Qt.LeftButton, Qt.ShiftModifier, a)
         for t in np.linspace(0.1, 1.0, 6):
             QTest.mouseMove(viewport, QPoint(int(a.x() + t * (b.x() - a.x())), int(a.y() + t * (b.y() - a.y()))))
+            qtbot.wait(5)  # let the scene turn each move into a drag event, as a real mouse's pace does
         QTest.mouseRelease(viewport, Qt.LeftButton, Qt.ShiftModifier, b)
         if (_pixel(view, -1.0, -1.0), _pixel(view, 25.0, 1.0)) == (a, b):
             break
