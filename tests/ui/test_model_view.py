@@ -286,22 +286,34 @@ def test_box_select_members_inside_else_joints(l_view):
     assert controller.selection == ("joints", [])
 
 
+def _shift_move(widget, pos: QPoint) -> None:
+    """A mouse move with the left button down and Shift held (QTest.mouseMove carries no modifiers:
+    a drag whose moves lack Shift pans the view instead of drawing the box)."""
+    from PySide6.QtCore import QEvent, QPointF
+    from PySide6.QtGui import QMouseEvent
+    from PySide6.QtWidgets import QApplication
+
+    local = QPointF(pos)
+    QApplication.sendEvent(widget, QMouseEvent(QEvent.MouseMove, local, QPointF(widget.mapToGlobal(pos)),
+                                               Qt.NoButton, Qt.LeftButton, Qt.ShiftModifier))
+
+
 def test_shift_drag_draws_a_box(qtbot, l_view):
+    """Shift + drag from (−1, −1) to (25, 1) m selects the members entirely inside: M1 and M2.
+    Every move carries Shift, as a real drag's do (the test flaked when moves without it reached
+    the view and panned it)."""
     view, controller, _ = l_view
     view.resize(600, 400)
     view.show()
     qtbot.waitExposed(view)
+    _fit_and_settle(qtbot, view)
+    a, b = _pixel(view, -1.0, -1.0), _pixel(view, 25.0, 1.0)
     viewport = view.plot.viewport()
-    for _ in range(5):  # a gesture during which a queued layout moved the view (a loaded machine) is redone
-        _fit_and_settle(qtbot, view)
-        a, b = _pixel(view, -1.0, -1.0), _pixel(view, 25.0, 1.0)
-        QTest.mousePress(viewport, Qt.LeftButton, Qt.ShiftModifier, a)
-        for t in np.linspace(0.1, 1.0, 6):
-            QTest.mouseMove(viewport, QPoint(int(a.x() + t * (b.x() - a.x())), int(a.y() + t * (b.y() - a.y()))))
-            qtbot.wait(5)  # let the scene turn each move into a drag event, as a real mouse's pace does
-        QTest.mouseRelease(viewport, Qt.LeftButton, Qt.ShiftModifier, b)
-        if (_pixel(view, -1.0, -1.0), _pixel(view, 25.0, 1.0)) == (a, b):
-            break
+    QTest.mousePress(viewport, Qt.LeftButton, Qt.ShiftModifier, a)
+    for t in np.linspace(0.1, 1.0, 6):
+        _shift_move(viewport, QPoint(int(a.x() + t * (b.x() - a.x())), int(a.y() + t * (b.y() - a.y()))))
+        qtbot.wait(15)  # pyqtgraph drops moves closer together than 1/mouseRateLimit s
+    QTest.mouseRelease(viewport, Qt.LeftButton, Qt.ShiftModifier, b)
     assert controller.selection == ("members", ["M1", "M2"])
     view.close()
 
