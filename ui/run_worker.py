@@ -52,7 +52,7 @@ from solver import integrator
 from solver.errors import SolverError
 
 __all__ = ["PROGRESS_INTERVAL_S", "Cancelled", "RunController", "RunStatus", "SweepCase", "WorkerController",
-           "WorkerJob", "problem_lines"]
+           "WorkerJob", "clock", "problem_lines"]
 
 #: GUI runs record the histories of every deck joint (the track's joints, after the analysis's own
 #: output joints) up to this many, so the animation shows the deck's deflected shape exactly and
@@ -508,7 +508,8 @@ class RunController(WorkerController):
         return rf
 
 
-def _clock(seconds: float) -> str:
+def clock(seconds: float) -> str:
+    """A duration (s) as minutes:seconds, e.g. 0:18."""
     seconds = max(0, int(round(seconds)))
     return f"{seconds // 60}:{seconds % 60:02d}"
 
@@ -558,8 +559,8 @@ class RunStatus(QWidget):
         elapsed = now - (self.run.started_at or now)
         t0, s0 = self._step0
         rate = (step - s0) / (now - t0) if now > t0 and step > s0 else None
-        left = f", {_clock((n_steps - step) / rate)} left" if rate else ""
-        self.label.setText(f"t = {t:.3f} s · {_clock(elapsed)} elapsed{left}")
+        left = f", {clock((n_steps - step) / rate)} left" if rate else ""
+        self.label.setText(f"t = {t:.3f} s · {clock(elapsed)} elapsed{left}")
 
     def _ended(self, text: str) -> None:
         self._running(False)

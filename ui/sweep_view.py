@@ -30,8 +30,12 @@ its results (EN 1991-2 / EN 1990 A2 dynamic checks).
   whole list (commands edit the model's tables by row; this one is a top-level list);
 * the number of cases (trains × speeds × variants) and the validation messages inline.
 
-**Run / Cancel** run :func:`projects.sweep.run_sweep` in a worker thread
-(:class:`ui.sweep_worker.SweepController`), with a progress bar; the GUI is never blocked.
+**Run / Cancel** (a bar above the scrolled editor, always in view) run
+:func:`projects.sweep.run_sweep` in a worker thread (:class:`ui.sweep_worker.SweepController`); the
+GUI is never blocked. While it runs the bar counts the cases done, the status line gives the time
+elapsed and an estimate of the time left (from the run times of the cases done,
+:func:`progress_text`), and the plots show each case as it finishes (not clickable until the sweep
+ends); a failed or cancelled sweep leaves the earlier result as it was.
 
 **Results** of the last sweep that finished (``result``), generated from the metric catalogue
 (:data:`solver.metrics.METRICS`):
@@ -72,10 +76,11 @@ from __future__ import annotations
 
 import math
 import os
+import time
 from pathlib import Path
 
 import pyqtgraph as pg
-from PySide6.QtCore import Qt, Signal
+from PySide6.QtCore import Qt, QTimer, Signal
 from PySide6.QtWidgets import (
     QButtonGroup,
     QFileDialog,
@@ -115,10 +120,11 @@ from .forms import MESSAGE_STYLE, ChoiceEdit, FormGrid, LazyRefresh, ValueEdit, 
 from .list_rows import RowList, WholeList, new_id
 from .plots import PlotPanel, color
 from .report_pdf import write_pdf
+from .run_worker import clock
 from .sweep_worker import SweepController
 from .table_model import Column, RowsAdapter, TableModel, TableView
 
-__all__ = ["SweepView", "LimitsRows", "VariantsRows", "SectionsRows", "DEFAULT_STEP_KMH"]
+__all__ = ["SweepView", "LimitsRows", "VariantsRows", "SectionsRows", "DEFAULT_STEP_KMH", "progress_text"]
 
 #: Step (km/h) of a range made from a single speed (the analysis's own, or a one-speed list).
 DEFAULT_STEP_KMH = 10.0
@@ -130,6 +136,18 @@ DEFAULT_CHOICE = ""
 
 def _kmh(speed_m_s: float) -> float:
     return round(speed_m_s / KMH, _KMH_DIGITS)
+
+
+def progress_text(done: int, total: int, elapsed_s: float, case_times_s, workers: int) -> str:
+    """The status of a running sweep: cases done of ``total``, the time elapsed (s) and, once a case
+    has finished, the time left estimated from the run times of the cases done (``case_times_s``, s)
+    on ``workers`` processes at once."""
+    text = f"{done} of {total} cases done · {clock(elapsed_s)} elapsed"
+    times = list(case_times_s)
+    if not times or done >= total:
+        return text
+    left = (total - done) * sum(times) / len(times) / max(1, min(workers, total - done))
+    return f"{text}, about {clock(left)} left"
 
 
 # ---- the design-limits table ------------------------------------------------------------------------
@@ -374,9 +392,21 @@ class SweepView(LazyRefresh, QWidget):
         #: panel being ``acceleration`` or ``daf``
         self.resonance_lines: list = []
         self._mode = "range"  # how speeds are edited while the analysis has no sweep
+        #: while a sweep runs, its cases finished so far by case index (plotted as they come); else None
+        self.live: dict | None = None
+        self._limits: list = []  # the design limits drawn
+        self._done = (0, 0)  # (cases done, cases in all) of the sweep running
+        self._ticker = QTimer(self)  # the elapsed time of a running sweep, every second
+        self._ticker.setInterval(1000)
+        self._ticker.timeout.connect(self._show_progress)
 
+        left = QWidget()
+        v = QVBoxLayout(left)
+        v.setContentsMargins(0, 0, 0, 0)
+        v.addWidget(self._build_run_bar())
+        v.addWidget(self._build_editor(), 1)
         splitter = QSplitter(Qt.Horizontal, self)
-        splitter.addWidget(self._build_editor())
+        splitter.addWidget(left)
         splitter.addWidget(self._build_results())
         splitter.setStretchFactor(1, 1)
         layout = QVBoxLayout(self)
@@ -384,15 +414,35 @@ class SweepView(LazyRefresh, QWidget):
         layout.addWidget(splitter)
 
         self.sweeper.started.connect(self._started)
+        self.sweeper.casesDone.connect(self._cases_done)
         self.sweeper.progress.connect(self._progress)
         self.sweeper.finished.connect(self._finished)
-        self.sweeper.failed.connect(lambda text: self._ended("failed: " + text.splitlines()[0]))
+        self.sweeper.failed.connect(lambda text: self._ended("failed: " + text))
         self.sweeper.cancelled.connect(lambda n: self._ended(f"cancelled after {n} cases"))
         controller.changed.connect(self.document_changed)
         controller.replaced.connect(lambda: self._set_result(None))
         self.refresh()
 
     # ---- building ------------------------------------------------------------------------------------
+    def _build_run_bar(self) -> QWidget:
+        """Run sweep, Cancel, the progress bar and the status line: outside the editor's scroll area."""
+        self.run_button, self.cancel_button = QPushButton("Run sweep"), QPushButton("Cancel")
+        self.run_button.clicked.connect(self.run_sweep)
+        self.cancel_button.clicked.connect(self.sweeper.cancel)
+        self.cancel_button.setEnabled(False)
+        self.bar = QProgressBar()
+        self.bar.setFormat("%v of %m cases")
+        self.status = QLabel("")
+        self.status.setWordWrap(True)
+        bar = QWidget()
+        v = QVBoxLayout(bar)
+        buttons = QHBoxLayout()
+        for w in (self.run_button, self.cancel_button, self.bar):
+            buttons.addWidget(w)
+        v.addLayout(buttons)
+        v.addWidget(self.status)
+        return bar
+
     def _build_editor(self) -> QWidget:
         self.analysis = ChoiceEdit()
         self.analysis.committed.connect(lambda _: self.refresh())
@@ -477,17 +527,6 @@ class SweepView(LazyRefresh, QWidget):
         self.reset_limits.setToolTip("remove the project's design_limits table: the EN 1990 A2 defaults apply")
         self.reset_limits.clicked.connect(lambda: self.controller.push(SetSetting("design_limits", UNSET)))
 
-        self.run_button, self.cancel_button = QPushButton("Run sweep"), QPushButton("Cancel")
-        self.run_button.clicked.connect(self.run_sweep)
-        self.cancel_button.clicked.connect(self.sweeper.cancel)
-        self.cancel_button.setEnabled(False)
-        self.bar = QProgressBar()
-        self.status = QLabel("")
-        self.status.setWordWrap(True)
-        buttons = QHBoxLayout()
-        for w in (self.run_button, self.cancel_button, self.bar):
-            buttons.addWidget(w)
-
         editor = QWidget()
         v = QVBoxLayout(editor)
         v.addWidget(self.form)
@@ -495,8 +534,6 @@ class SweepView(LazyRefresh, QWidget):
         v.addWidget(self.limits_note)
         v.addWidget(self.limits_table, 1)
         v.addWidget(self.reset_limits, 0, Qt.AlignLeft)
-        v.addLayout(buttons)
-        v.addWidget(self.status)
         scroll = QScrollArea()
         scroll.setWidgetResizable(True)
         scroll.setWidget(editor)
@@ -797,23 +834,44 @@ class SweepView(LazyRefresh, QWidget):
         return self.result is not None and self._result_hash != _model_hash(self.controller.project)
 
     def _started(self, analysis_id: str, total: int) -> None:
-        self.bar.setRange(0, max(total, 1))
-        self.bar.setValue(0)
-        self.status.setText(f"sweep of '{analysis_id}': {total} cases …")
+        self.live = {}
+        self._plot()
+        self._progress(0, total)
+        self._ticker.start()
         self.run_button.setEnabled(False)
         self.cancel_button.setEnabled(True)
 
+    def _cases_done(self, new) -> None:
+        """Cases of the running sweep finished: plot them with those before."""
+        if self.live is not None:
+            self.live.update(new)
+            self._plot()
+
     def _progress(self, done: int, total: int) -> None:
+        self._done = (done, total)
         self.bar.setRange(0, max(total, 1))
         self.bar.setValue(done)
-        self.status.setText(f"{done} of {total} cases done")
+        self._show_progress()
+
+    def _show_progress(self) -> None:
+        started = self.sweeper.started_at
+        elapsed = 0.0 if started is None else time.monotonic() - started
+        self.status.setText(progress_text(*self._done, elapsed, (c.wall_time for c in (self.live or {}).values()),
+                                          self.sweeper.workers))
 
     def _finished(self, result: SweepResult) -> None:
-        self._ended(f"finished: {len(result.cases)} cases ({result.method}) in {result.wall_time:.2f} s")
         self._result_hash = self._pending_hash
-        self._set_result(result)
+        self._ended(f"finished: {len(result.cases)} cases ({result.method}) in {result.wall_time:.2f} s", result)
 
-    def _ended(self, text: str) -> None:
+    def _ended(self, text: str, result: SweepResult | None = None) -> None:
+        """The sweep ended: with its ``result`` (it finished), shown; else (it failed or was
+        cancelled) the plots show the earlier result again."""
+        self._ticker.stop()
+        self.live = None
+        if result is not None:
+            self._set_result(result)
+        else:
+            self._plot()
         self.status.setText(text)
         self.run_button.setEnabled(self._row() is not None)
         self.cancel_button.setEnabled(False)
@@ -878,7 +936,8 @@ class SweepView(LazyRefresh, QWidget):
         _set_columns(self.checks_model, _check_columns(self.checks))
         self.checks_model.refresh()
         self.bridge_model.refresh()
-        self._plot(limits)
+        self._limits = limits
+        self._plot()
 
     def _bridge_rows(self) -> list:
         """(key, BridgeValue) of the shown sweep, the Figure 6.9 decision for the current line speed."""
@@ -889,40 +948,56 @@ class SweepView(LazyRefresh, QWidget):
         except (KeyError, TypeError, ValueError):  # an invalid line speed or assessment: its message says why
             return list(self.result.bridge.items())
 
-    def _plot(self, limits) -> None:
+    def _plot(self) -> None:
+        """Draw the plots against speed: the cases of the running sweep done so far (``live``), else
+        those of the sweep shown, with its resonance speeds; the design limits."""
         for _train, _kmh_, panel, line in self.resonance_lines:
             panel.plot.removeItem(line)
         self.resonance_lines = []
         for panel in self.panels.values():
             panel.clear()
         self.limit_lines = []
-        if self.result is None:
+        live = self.live is not None
+        if live:  # the series of every case listed, so each keeps the colour it has when the sweep ends
+            cases = [self.live[k] for k in sorted(self.live)]
+            series = tuple(dict.fromkeys((c.train, c.variant) for c in self.sweeper.cases))
+        elif self.result is not None:
+            cases, series = self.result.cases, self.result.series
+        else:
             return
-        for k, (train, variant) in enumerate(self.result.series):
-            cases = [c for c in self.result.cases if (c.train, c.variant) == (train, variant)]
-            label = series_label(train, variant)
-            x = [c.kmh for c in cases]
-            for key, panel in self.panels.items():
-                plot = METRICS[key].plot
-                item = panel.add_curve(label, x, [_shown(c.values[key], plot) for c in cases], color(k))
-                item.setSymbol("o")
-                item.setSymbolSize(7)
-                item.setSymbolBrush(color(k))
-                item.sigPointsClicked.connect(
-                    lambda _item, points, _ev, t=train, v=variant: self._clicked(t, v, points))
-                reference = plot.reference and next((c.values[plot.reference] for c in cases
-                                                     if math.isfinite(c.values[plot.reference])), math.nan)
-                if reference and math.isfinite(reference):
-                    level = _shown(reference, plot)
-                    panel.add_level(level, color(k), tip=f"{label}: {METRICS[plot.reference].name} = "
-                                                         f"{level:.4g} {plot.unit}")
-            self._resonances(k, train, variant)
-        for lim in limits:
+        for k, (train, variant) in enumerate(series):
+            mine = [c for c in cases if (c.train, c.variant) == (train, variant)]
+            if mine:
+                self._curves(k, train, variant, mine, clickable=not live)
+            if not live:
+                self._resonances(k, train, variant)
+        for lim in self._limits:
             for key, panel in self.panels.items():
                 if lim.quantity in METRICS[key].limits:
                     self.limit_lines.append(panel.add_level(lim.value * METRICS[key].plot.scale, "#d62728",
                                                             tip=f"{lim.name}: {lim.value:g} {lim.unit}"))
                     panel.add_legend_note(f"limit {lim.value:g} {lim.unit}: {lim.name}")
+
+    def _curves(self, k: int, train: str, variant: str | None, cases, clickable: bool) -> None:
+        """The curve of one (train, variant) series, in colour ``k``, on every plot (with its static
+        reference level where the plot has one); ``clickable``: a click on a point opens the case."""
+        label = series_label(train, variant)
+        x = [c.kmh for c in cases]
+        for key, panel in self.panels.items():
+            plot = METRICS[key].plot
+            item = panel.add_curve(label, x, [_shown(c.values[key], plot) for c in cases], color(k))
+            item.setSymbol("o")
+            item.setSymbolSize(7)
+            item.setSymbolBrush(color(k))
+            if clickable:
+                item.sigPointsClicked.connect(
+                    lambda _item, points, _ev, t=train, v=variant: self._clicked(t, v, points))
+            reference = plot.reference and next((c.values[plot.reference] for c in cases
+                                                 if math.isfinite(c.values[plot.reference])), math.nan)
+            if reference and math.isfinite(reference):
+                level = _shown(reference, plot)
+                panel.add_level(level, color(k), tip=f"{label}: {METRICS[plot.reference].name} = "
+                                                     f"{level:.4g} {plot.unit}")
 
     def _resonances(self, k: int, train: str, variant: str | None = None) -> None:
         """Vertical dashed lines at the train's resonance speeds (km/h) on its variant's bridge, on every plot."""

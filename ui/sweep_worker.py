@@ -2,7 +2,8 @@
 
 :class:`SweepController` runs :func:`projects.sweep.run_sweep` on a copy of the project in the
 worker thread of a :class:`ui.run_worker.WorkerController` (the plumbing the single runs use), with
-a progress callback (cases done, throttled to :data:`ui.run_worker.PROGRESS_INTERVAL_S`) and the
+a progress callback (cases done, with the results of the cases finished since the last report, so
+the view plots them as they come; throttled to :data:`ui.run_worker.PROGRESS_INTERVAL_S`) and the
 job's stop flag as the cancel callback: cancelling stops the cases not yet started (a case that is
 running finishes first; the modal moving-force fast path runs all cases at once and is not
 interrupted) and discards the partial sweep, so the earlier result stays. With ``workers > 1``
@@ -35,16 +36,21 @@ class _SweepJob(WorkerJob):
         super().__init__()
         self.project, self.analysis_id, self.workers = project, analysis_id, workers
         self._last = -1.0
+        self._new: list = []  # (case index, CaseResult) finished since the last report
+
+    def _case(self, k: int, result) -> None:
+        self._new.append((k, result))
 
     def _progress(self, done: int, total: int) -> None:
         now = time.monotonic()
         if done == total or now - self._last >= PROGRESS_INTERVAL_S:
             self._last = now
-            self.report((done, total))
+            new, self._new = self._new, []
+            self.report((done, total, new))
 
     def work(self) -> SweepResult:
         result = run_sweep(self.project, self.analysis_id, workers=self.workers, progress=self._progress,
-                           cancel=self.stop)
+                           cancel=self.stop, on_case=self._case)
         if not result.complete:
             raise Cancelled(len(result.cases))
         return result
@@ -57,6 +63,8 @@ class SweepController(WorkerController):
     -------
     started(str, int):      a sweep of this analysis id began, with this many cases.
     progress(int, int):     cases done, cases in all (≤ ~20 per second).
+    casesDone(object):      just before ``progress``: the (case index, CaseResult) pairs finished
+                            since the last ``progress`` (an index into ``cases``).
     finished(object):       the :class:`~projects.sweep.SweepResult` (every case ran).
     failed(str):            the sweep (or listing its cases) failed; the text says why.
     cancelled(int):         the sweep was cancelled after this many cases; its results are discarded.
@@ -65,6 +73,7 @@ class SweepController(WorkerController):
 
     started = Signal(str, int)
     progress = Signal(int, int)
+    casesDone = Signal(object)
     finished = Signal(object)
     failed = Signal(str)
     cancelled = Signal(int)
@@ -74,6 +83,10 @@ class SweepController(WorkerController):
         super().__init__(parent)
         self.controller = controller
         self.started_at: float | None = None
+        #: the cases of the sweep going (or last started), :func:`projects.sweep.sweep_cases`, and
+        #: the processes it runs on
+        self.cases: list = []
+        self.workers = 1
         controller.replaced.connect(self.cancel)
 
     def start(self, analysis_id: str, workers: int | None = None) -> bool:
@@ -92,6 +105,7 @@ class SweepController(WorkerController):
             self.failed.emit(text)
             return False
         workers = max(1, int(workers or os.cpu_count() or 1))
+        self.cases, self.workers = cases, min(workers, max(len(cases), 1))
         self.started_at = time.monotonic()
         self.message.emit("info", f"sweep of analysis '{analysis_id}': {len(cases)} cases "
                                   + ("in the worker thread" if workers == 1 else f"on up to {workers} processes"))
@@ -107,7 +121,10 @@ class SweepController(WorkerController):
 
     # ---- the job's signals (GUI thread) --------------------------------------------------------------
     def _on_progress(self, info) -> None:
-        self.progress.emit(*info)
+        done, total, new = info
+        if new:
+            self.casesDone.emit(new)
+        self.progress.emit(done, total)
 
     def _on_done(self, result: SweepResult) -> None:
         self.message.emit("info", f"sweep of analysis '{result.analysis_id}': {len(result.cases)} cases "

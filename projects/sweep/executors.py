@@ -67,23 +67,58 @@ class _Env:
                 os.environ[k] = v
 
 
-def _serial(text, aid, jobs, progress, cancel):
+class _Finished:
+    """The finished cases of a sweep, by case index: :meth:`take` gets one case's result, records
+    it and reports it (``on_case(index, result)``, then ``progress(done, total)``); a case that fails
+    other than with a :class:`ProjectError` (a worker process that ended — ``BrokenProcessPool`` —,
+    any unexpected exception) becomes a :class:`ProjectError` naming the case and what to do."""
+
+    def __init__(self, aid: str, cases, progress, on_case):
+        self.aid, self.cases, self.progress, self.on_case = aid, cases, progress, on_case
+        self.done: dict = {}
+
+    def take(self, k: int, get) -> None:
+        try:
+            result = get()
+        except ProjectError:
+            raise
+        except Exception as error:  # noqa: BLE001 - reported with the case it ran (a worker's own traceback is not shown)
+            raise self._failure(k, error) from error
+        self.add(k, result)
+
+    def add(self, k: int, result) -> None:
+        self.done[k] = result
+        if self.on_case is not None:
+            self.on_case(k, result)
+        if self.progress is not None:
+            self.progress(len(self.done), len(self.cases))
+
+    def _failure(self, k: int, error: Exception) -> ProjectError:
+        from concurrent.futures.process import BrokenProcessPool
+
+        c = self.cases[k]
+        case = f"train '{c.train}' at {c.kmh:g} km/h" + ("" if c.variant is None else f" on variant '{c.variant}'")
+        if isinstance(error, BrokenProcessPool):
+            what = (f"a worker process ended unexpectedly (out of memory?) while running {case} or a case running "
+                    "beside it; run the sweep with 1 worker to see the error")
+        else:
+            what = (f"the case {case} failed unexpectedly ({type(error).__name__}: {error}): a fault of the "
+                    "program; please report it with the project file")
+        return ProjectError([Problem("analysis", self.aid, "sweep", what, "analyses")], "the sweep failed")
+
+
+def _serial(text, aid, jobs, finished, cancel):
     """``jobs``: per case, the arguments of :func:`run_case` after the project text and analysis id."""
-    done = {}
     for k, job in enumerate(jobs):
         if _cancelled(cancel):
             break
-        done[k] = run_case(text, aid, *job)
-        if progress is not None:
-            progress(len(done), len(jobs))
-    return done
+        finished.take(k, lambda job=job: run_case(text, aid, *job))
 
 
-def _pool(text, aid, jobs, workers, progress, cancel):
+def _pool(text, aid, jobs, workers, finished, cancel):
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
-    done = {}
     env = _Env({k: "1" for k in THREAD_VARIABLES})  # spawned workers start with one BLAS thread
     env.__enter__()
     executor = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
@@ -96,18 +131,15 @@ def _pool(text, aid, jobs, workers, progress, cancel):
                 for f in pending:
                     f.cancel()
                 break
-            finished, pending = wait(pending, timeout=0.05, return_when=FIRST_COMPLETED)
-            for f in finished:
-                done[futures[f]] = f.result()
-                if progress is not None:
-                    progress(len(done), len(jobs))
+            done, pending = wait(pending, timeout=0.05, return_when=FIRST_COMPLETED)
+            for f in sorted(done, key=futures.get):  # a broken pool fails them all: the earliest case is named
+                finished.take(futures[f], f.result)
     finally:
         executor.shutdown(wait=True, cancel_futures=True)
         env.__exit__(None, None, None)
-    return done
 
 
-def _dask(text, aid, jobs, scheduler, progress, cancel):
+def _dask(text, aid, jobs, scheduler, finished, cancel):
     try:
         import distributed
     except ImportError:
@@ -115,7 +147,6 @@ def _dask(text, aid, jobs, scheduler, progress, cancel):
                                     "it with  pip install 'vtsi[cluster]'")], "the sweep cannot be run") from None
     own = not isinstance(scheduler, distributed.Client)
     client = distributed.Client(scheduler) if own else scheduler
-    done = {}
     try:
         futures = [client.submit(run_case, text, aid, *job, pure=False) for job in jobs]
         index = {f.key: k for k, f in enumerate(futures)}
@@ -131,13 +162,10 @@ def _dask(text, aid, jobs, scheduler, progress, cancel):
                 continue
             for f in batch:
                 pending.discard(f)
-                done[index[f.key]] = f.result()
-                if progress is not None:
-                    progress(len(done), len(jobs))
+                finished.take(index[f.key], f.result)
     finally:
         if own:
             client.close()
-    return done
 
 
 def _variant_frequencies(text: str, aid: str, variant, nominal: tuple[float, float]):
@@ -156,16 +184,20 @@ def _en_damping_error(aid: str, why: str) -> ProjectError:
 
 
 def run_sweep(project: Project, analysis_id=None, workers: int | None = None, scheduler=None, progress=None,
-              cancel=None, speeds=None, trains=None, fast: bool | None = None) -> SweepResult:
+              cancel=None, speeds=None, trains=None, fast: bool | None = None, on_case=None) -> SweepResult:
     """Run every case of the analysis's sweep (:func:`sweep_cases`; ``speeds`` m/s and ``trains``
     override the project's).
 
     ``workers == 1``: in this process. Otherwise a process pool of ``workers`` processes (default
     ``os.cpu_count()``), one BLAS thread each. ``scheduler`` (an address such as
     ``"tcp://host:8786"``, or a ``distributed.Client``): on that dask.distributed cluster instead.
-    ``progress(done, total)`` is called as cases finish; ``cancel`` (a callable returning True, or a
+    ``progress(done, total)`` is called as cases finish, after ``on_case(index, result)`` (the
+    case's index in :func:`sweep_cases`, its :class:`~projects.sweep.cases.CaseResult`: in the order
+    they finish, which on a pool or cluster need not be case order); ``cancel`` (a callable returning True, or a
     ``threading.Event``) stops the cases not yet started and returns those that finished, with
-    ``complete`` False. The results are the same whichever way the cases run.
+    ``complete`` False. The results are the same whichever way the cases run. A case that fails
+    other than with a :class:`ProjectError` (a worker process that ended, an unexpected exception)
+    raises a :class:`ProjectError` naming it (train, speed km/h, variant) and what to do.
 
     The EN frequency limit of the deck accelerations and n₀ (:func:`en_frequencies`, one
     eigen-solve) and each train's static reference for the DAF (:func:`static_displacements`,
@@ -200,9 +232,8 @@ def run_sweep(project: Project, analysis_id=None, workers: int | None = None, sc
     variants = sweep_variants(project, aid)
     damping = sweep_damping(project, aid)
     n0, spacings, resonance, bridge, found, setups = math.nan, {}, {}, {}, {}, {}
-    if _cancelled(cancel):
-        done = {}
-    else:
+    finished = _Finished(aid, cases, progress, on_case)
+    if not _cancelled(cancel):
         from ..compile import compile_analysis
 
         swept = compile_analysis(project, aid)
@@ -230,27 +261,27 @@ def run_sweep(project: Project, analysis_id=None, workers: int | None = None, sc
                     n0_v, spacings[name], [c.speed for c in cases if (c.train, c.variant) == (name, v.id)])
                     for name in names})
         if use_fast:
-            done = {}
             for v in variants:
                 if _cancelled(cancel):
                     break
                 mine = [k for k, c in enumerate(cases) if c.variant == v.id]
                 ran = run_fast(text, aid, [cases[k] for k in mine], frequencies[v.id][0],
                                statics_of[v.stiffness], setups[(v.id, names[0])])
-                done.update({mine[j]: r for j, r in ran.items()})
-                if progress is not None and done:
-                    progress(len(done), n)
+                for j in sorted(ran):
+                    finished.add(mine[j], ran[j])
         else:
             by_id = {v.id: v for v in variants}
             jobs = [(c.train, c.speed, frequencies[c.variant][0], statics_of[by_id[c.variant].stiffness].get(c.train),
                      setups[(c.variant, c.train)]) for c in cases]
             if scheduler is not None:
-                done = _dask(text, aid, jobs, scheduler, progress, cancel)
+                _dask(text, aid, jobs, scheduler, finished, cancel)
             else:
                 workers = max(1, min(int(workers or os.cpu_count() or 1), n))
-                done = _serial(text, aid, jobs, progress, cancel) if workers == 1 else \
-                    _pool(text, aid, jobs, workers, progress, cancel)
-    results = tuple(done[k] for k in sorted(done))
+                if workers == 1:
+                    _serial(text, aid, jobs, finished, cancel)
+                else:
+                    _pool(text, aid, jobs, workers, finished, cancel)
+    results = tuple(finished.done[k] for k in sorted(finished.done))
     return SweepResult(aid, results, n, len(results) == n, wall_time=time.perf_counter() - start,
                        method="modal moving-force" if use_fast else "coupled", n0=n0, spacings=spacings,
                        resonance_speeds=resonance, bridge=bridge, variants=found, damping=damping, setups=setups)

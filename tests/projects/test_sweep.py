@@ -326,3 +326,62 @@ def test_static_reference_is_computed_once_per_sweep(modal_forces, monkeypatch):
     result = run_sweep(modal_forces, speeds=FAST_SPEEDS, trains=["HSLM-A1", "HSLM-A2"])
     assert len(result.cases) == 6 and len(calls) == 1
     assert len({c.static_displacement for c in result.cases}) == 2
+
+
+def test_each_case_is_reported_as_it_finishes(sprung, serial):
+    """``on_case(index, result)`` sees every case as it finishes, before ``progress`` counts it: in
+    case order in this process; on a pool in any order, the same results by index."""
+    events = []
+    result = run_sweep(sprung, workers=1, speeds=SPEEDS, on_case=lambda k, case: events.append((k, case)),
+                       progress=lambda done, total: events.append((done, total)))
+    assert result.cases == serial.cases
+    assert events == [(0, serial.cases[0]), (1, 2), (1, serial.cases[1]), (2, 2)]
+    seen = {}
+    parallel = run_sweep(sprung, workers=2, speeds=SPEEDS, on_case=seen.__setitem__)
+    assert parallel.cases == serial.cases and [seen[k] for k in sorted(seen)] == list(serial.cases)
+
+
+class BrokenPool:
+    """A process pool whose every case fails as when a worker process is killed (out of memory);
+    monkeypatched in for ``concurrent.futures.ProcessPoolExecutor`` (tests/ui/test_sweep_view.py too)."""
+
+    def __init__(self, *args, **kwargs):
+        pass
+
+    def submit(self, *args, **kwargs):
+        from concurrent.futures import Future
+        from concurrent.futures.process import BrokenProcessPool
+
+        future = Future()
+        future.set_exception(BrokenProcessPool("A process in the process pool was terminated abruptly"))
+        return future
+
+    def shutdown(self, **kwargs):
+        pass
+
+
+def test_a_broken_pool_or_a_worker_exception_names_the_case(sprung, monkeypatch):
+    """A worker process that ended (``BrokenProcessPool``) or an unexpected exception in a case is a
+    ProjectError naming the first case (train, speed in km/h) and what to do, not the raw exception."""
+    import concurrent.futures
+
+    from projects.sweep import executors
+
+    train = sprung.table("trains")[0]["id"]
+    monkeypatch.setattr(concurrent.futures, "ProcessPoolExecutor", BrokenPool)
+    with pytest.raises(ProjectError) as raised:
+        run_sweep(sprung, workers=2, speeds=SPEEDS)
+    (problem,) = raised.value.problems
+    assert raised.value.title == "the sweep failed"
+    assert f"a worker process ended unexpectedly (out of memory?) while running train '{train}' at 72 km/h" \
+           in problem.message and "run the sweep with 1 worker" in problem.message
+
+    def fails(*args, **kwargs):
+        raise ZeroDivisionError("float division by zero")
+
+    monkeypatch.setattr(executors, "run_case", fails)
+    with pytest.raises(ProjectError) as raised:
+        run_sweep(sprung, workers=1, speeds=SPEEDS)
+    (problem,) = raised.value.problems
+    assert f"the case train '{train}' at 72 km/h failed unexpectedly (ZeroDivisionError: float division by " \
+           "zero)" in problem.message

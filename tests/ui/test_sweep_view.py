@@ -20,7 +20,8 @@ from projects.checks import check_sweep
 from projects.commands import SetCell
 from projects.sweep import KMH, run_sweep
 from solver.design_checks import DEFAULT_LIMITS, check
-from ui.sweep_view import SweepView
+from tests.projects.test_sweep import BrokenPool
+from ui.sweep_view import SweepView, progress_text
 
 from .test_run_worker import RUN_TIMEOUT_MS, make_run  # noqa: F401 - make_run is a fixture
 
@@ -592,3 +593,83 @@ def test_the_enhancement_tab_shows_the_design_values_of_the_sections(make_view):
     assert NO_SECTIONS not in view.enhancement_note.text()
     view.controller.replaced.emit()
     assert view.governing_model.rowCount() == 0 and view.enhancement_note.text() == "no sweep run yet"
+
+
+def test_run_and_cancel_are_in_view_at_the_default_window_size(make_view, qtbot):
+    """At 1600×1000 (the main window's default size) Run sweep and Cancel are inside the view's
+    visible rectangle, above the scrolled editor, however long the editor is."""
+    view = make_view()
+    view.resize(1600, 1000)
+    view.show()
+    qtbot.waitExposed(view)
+    for button in (view.run_button, view.cancel_button):
+        rect = button.rect().translated(button.mapTo(view, button.rect().topLeft()))
+        assert view.rect().contains(rect) and not button.visibleRegion().isEmpty()
+        assert button.visibleRegion().boundingRect().size() == button.size()  # not cut by the scroll area
+
+
+def test_a_running_sweep_shows_its_cases_and_the_time_left_as_they_finish(make_view, qtbot):
+    """Three coupled cases on 1 worker: when the first case's result arrives (the sweep still going)
+    its point is plotted and the status counts it, with the time elapsed and an estimate of the time
+    left; at the end all three points are plotted and clickable."""
+    view = make_view()
+    set_sweep(view, [60.0, 62.0, 64.0], modal=False)
+    first = []
+
+    def at_first(done, total):
+        if not first:
+            x, _ = curve(view.panels["deck_acceleration"], OWN).data()
+            first.append((done, total, list(x), view.status.text(), view.sweeper.is_running,
+                          view.bar.value(), view.result))
+
+    view.sweeper.progress.connect(at_first)
+    assert view.run_sweep_blocking(timeout_s=120)
+    (done, total, x, status, running, bar, result), = first
+    assert (done, total, running, bar, result) == (1, 3, True, 1, None)
+    assert x == pytest.approx([60.0 / KMH])
+    assert status.startswith("1 of 3 cases done · ") and " elapsed, about " in status and status.endswith(" left")
+    x, _ = curve(view.panels["deck_acceleration"], OWN).data()
+    np.testing.assert_allclose(x, [60.0 / KMH, 62.0 / KMH, 64.0 / KMH])
+    assert view.live is None and view.result.complete
+
+
+def test_progress_text_estimates_the_time_left_from_the_cases_done():
+    """Elapsed time always; the time left from the mean run time of the cases done, on the workers."""
+    assert progress_text(0, 7, 5.0, [], 1) == "0 of 7 cases done · 0:05 elapsed"
+    assert progress_text(1, 7, 18.0, [15.0], 1) == "1 of 7 cases done · 0:18 elapsed, about 1:30 left"
+    assert progress_text(3, 7, 18.0, [5.0, 6.0, 7.0], 2) == "3 of 7 cases done · 0:18 elapsed, about 0:12 left"
+    assert progress_text(7, 7, 40.0, [5.0] * 7, 2) == "7 of 7 cases done · 0:40 elapsed"
+
+
+@pytest.mark.parametrize("workers", [2, 1])
+def test_a_worker_crash_is_a_message_naming_the_case(make_view, qtbot, monkeypatch, workers):
+    """A broken process pool (2 workers) or an unexpected exception in a case (1 worker) fails the
+    sweep with a message naming the case and what to do, in the status line and the log; no
+    traceback, no raw exception name; the earlier result stays."""
+    import concurrent.futures
+
+    from projects.sweep import executors
+
+    if workers == 2:
+        monkeypatch.setattr(concurrent.futures, "ProcessPoolExecutor", BrokenPool)
+        expected = f"a worker process ended unexpectedly (out of memory?) while running train '{OWN}' at 216 km/h"
+    else:
+        def fails(*args, **kwargs):
+            raise MemoryError("Unable to allocate 9.31 GiB")
+
+        monkeypatch.setattr(executors, "run_case", fails)
+        expected = f"the case train '{OWN}' at 216 km/h failed unexpectedly (MemoryError: Unable to allocate"
+    view = make_view()
+    view.workers.setRange(1, 2)
+    view.workers.setValue(workers)
+    set_sweep(view, [60.0, 62.0, 64.0], modal=False)
+    log = []
+    view.sweeper.message.connect(lambda level, text: log.append((level, text)))
+    with qtbot.waitSignal(view.sweeper.failed, timeout=RUN_TIMEOUT_MS):
+        assert view.run_sweep()
+    status = view.status.text()
+    assert status.startswith("failed: the sweep failed") and expected in status
+    assert ("1 worker" in status) == (workers == 2)
+    assert "Traceback" not in status and "BrokenProcessPool" not in status
+    assert log[-1] == ("error", status.removeprefix("failed: "))
+    assert view.result is None and view.live is None and view.run_button.isEnabled()
