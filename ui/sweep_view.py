@@ -32,10 +32,11 @@ its results (EN 1991-2 / EN 1990 A2 dynamic checks).
 
 **Run / Cancel** (a bar above the scrolled editor, always in view) run
 :func:`projects.sweep.run_sweep` in a worker thread (:class:`ui.sweep_worker.SweepController`); the
-GUI is never blocked. While it runs the bar counts the cases done, the status line gives the time
-elapsed and an estimate of the time left (from the run times of the cases done,
-:func:`progress_text`), and the plots show each case as it finishes (not clickable until the sweep
-ends); a failed or cancelled sweep leaves the earlier result as it was.
+GUI is never blocked. While it runs the bar counts the cases done (and, on 1 worker, the steps of
+the case running), the status line gives the time elapsed and an estimate of the time left (from
+the run times of the cases done, :func:`progress_text`), and the plots show each case as it
+finishes (not clickable until the sweep ends); a failed or cancelled sweep leaves the earlier
+result as it was.
 
 **Results** of the last sweep that finished (``result``), generated from the metric catalogue
 (:data:`solver.metrics.METRICS`):
@@ -138,15 +139,18 @@ def _kmh(speed_m_s: float) -> float:
     return round(speed_m_s / KMH, _KMH_DIGITS)
 
 
-def progress_text(done: int, total: int, elapsed_s: float, case_times_s, workers: int) -> str:
-    """The status of a running sweep: cases done of ``total``, the time elapsed (s) and, once a case
+def progress_text(done: int, total: int, elapsed_s: float, case_times_s, workers: int,
+                  running: float = 0.0) -> str:
+    """The status of a running sweep: cases done of ``total`` (and how far the case running is,
+    ``running`` the fraction of its steps done, when known), the time elapsed (s) and, once a case
     has finished, the time left estimated from the run times of the cases done (``case_times_s``, s)
     on ``workers`` processes at once."""
-    text = f"{done} of {total} cases done · {clock(elapsed_s)} elapsed"
+    text = f"{done} of {total} cases done" + (f", case {done + 1} at {100 * running:.0f} %" if running else "")
+    text += f" · {clock(elapsed_s)} elapsed"
     times = list(case_times_s)
     if not times or done >= total:
         return text
-    left = (total - done) * sum(times) / len(times) / max(1, min(workers, total - done))
+    left = (total - done - running) * sum(times) / len(times) / max(1, min(workers, total - done))
     return f"{text}, about {clock(left)} left"
 
 
@@ -396,6 +400,7 @@ class SweepView(LazyRefresh, QWidget):
         self.live: dict | None = None
         self._limits: list = []  # the design limits drawn
         self._done = (0, 0)  # (cases done, cases in all) of the sweep running
+        self._running = 0.0  # the fraction of the steps of its case running (1 worker)
         self._ticker = QTimer(self)  # the elapsed time of a running sweep, every second
         self._ticker.setInterval(1000)
         self._ticker.timeout.connect(self._show_progress)
@@ -415,6 +420,7 @@ class SweepView(LazyRefresh, QWidget):
 
         self.sweeper.started.connect(self._started)
         self.sweeper.casesDone.connect(self._cases_done)
+        self.sweeper.stepped.connect(lambda fraction: setattr(self, "_running", fraction))
         self.sweeper.progress.connect(self._progress)
         self.sweeper.finished.connect(self._finished)
         self.sweeper.failed.connect(lambda text: self._ended("failed: " + text))
@@ -430,8 +436,7 @@ class SweepView(LazyRefresh, QWidget):
         self.run_button.clicked.connect(self.run_sweep)
         self.cancel_button.clicked.connect(self.sweeper.cancel)
         self.cancel_button.setEnabled(False)
-        self.bar = QProgressBar()
-        self.bar.setFormat("%v of %m cases")
+        self.bar = QProgressBar()  # in hundredths of a case
         self.status = QLabel("")
         self.status.setWordWrap(True)
         bar = QWidget()
@@ -834,7 +839,7 @@ class SweepView(LazyRefresh, QWidget):
         return self.result is not None and self._result_hash != _model_hash(self.controller.project)
 
     def _started(self, analysis_id: str, total: int) -> None:
-        self.live = {}
+        self.live, self._running = {}, 0.0
         self._plot()
         self._progress(0, total)
         self._ticker.start()
@@ -849,15 +854,16 @@ class SweepView(LazyRefresh, QWidget):
 
     def _progress(self, done: int, total: int) -> None:
         self._done = (done, total)
-        self.bar.setRange(0, max(total, 1))
-        self.bar.setValue(done)
+        self.bar.setRange(0, 100 * max(total, 1))
+        self.bar.setValue(round(100 * (done + self._running)))
+        self.bar.setFormat(f"{done} of {total} cases")
         self._show_progress()
 
     def _show_progress(self) -> None:
         started = self.sweeper.started_at
         elapsed = 0.0 if started is None else time.monotonic() - started
         self.status.setText(progress_text(*self._done, elapsed, (c.wall_time for c in (self.live or {}).values()),
-                                          self.sweeper.workers))
+                                          self.sweeper.workers, self._running))
 
     def _finished(self, result: SweepResult) -> None:
         self._result_hash = self._pending_hash

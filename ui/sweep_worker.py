@@ -3,8 +3,9 @@
 :class:`SweepController` runs :func:`projects.sweep.run_sweep` on a copy of the project in the
 worker thread of a :class:`ui.run_worker.WorkerController` (the plumbing the single runs use), with
 a progress callback (cases done, with the results of the cases finished since the last report, so
-the view plots them as they come; throttled to :data:`ui.run_worker.PROGRESS_INTERVAL_S`) and the
-job's stop flag as the cancel callback: cancelling stops the cases not yet started (a case that is
+the view plots them as they come, and — the cases running in the worker thread, 1 worker — the
+fraction of the steps of the case running; throttled to :data:`ui.run_worker.PROGRESS_INTERVAL_S`)
+and the job's stop flag as the cancel callback: cancelling stops the cases not yet started (a case that is
 running finishes first; the modal moving-force fast path runs all cases at once and is not
 interrupted) and discards the partial sweep, so the earlier result stays. With ``workers > 1``
 ``run_sweep`` uses its process pool from the worker thread; the GUI thread is never blocked.
@@ -32,25 +33,36 @@ class _SweepJob(WorkerJob):
     """One sweep: ``done`` carries the complete :class:`SweepResult`, ``cancelled`` the number of
     cases that had finished."""
 
-    def __init__(self, project, analysis_id: str, workers: int):
+    def __init__(self, project, analysis_id: str, workers: int, total: int):
         super().__init__()
         self.project, self.analysis_id, self.workers = project, analysis_id, workers
         self._last = -1.0
+        self._done, self._total = 0, total
         self._new: list = []  # (case index, CaseResult) finished since the last report
+        self._fraction = 0.0  # of the steps of the case running
 
     def _case(self, k: int, result) -> None:
         self._new.append((k, result))
+        self._fraction = 0.0
+
+    def _step(self, k: int, fraction: float) -> None:
+        self._fraction = fraction
+        self._report(False)
 
     def _progress(self, done: int, total: int) -> None:
+        self._done, self._total = done, total
+        self._report(done == total)
+
+    def _report(self, last: bool) -> None:
         now = time.monotonic()
-        if done == total or now - self._last >= PROGRESS_INTERVAL_S:
+        if last or now - self._last >= PROGRESS_INTERVAL_S:
             self._last = now
             new, self._new = self._new, []
-            self.report((done, total, new))
+            self.report((self._done, self._total, new, self._fraction))
 
     def work(self) -> SweepResult:
         result = run_sweep(self.project, self.analysis_id, workers=self.workers, progress=self._progress,
-                           cancel=self.stop, on_case=self._case)
+                           cancel=self.stop, on_case=self._case, on_step=self._step)
         if not result.complete:
             raise Cancelled(len(result.cases))
         return result
@@ -65,6 +77,8 @@ class SweepController(WorkerController):
     progress(int, int):     cases done, cases in all (≤ ~20 per second).
     casesDone(object):      just before ``progress``: the (case index, CaseResult) pairs finished
                             since the last ``progress`` (an index into ``cases``).
+    stepped(float):         just before ``progress``: the fraction of the steps of the case running
+                            (0 … 1; 1 worker only, else always 0).
     finished(object):       the :class:`~projects.sweep.SweepResult` (every case ran).
     failed(str):            the sweep (or listing its cases) failed; the text says why.
     cancelled(int):         the sweep was cancelled after this many cases; its results are discarded.
@@ -74,6 +88,7 @@ class SweepController(WorkerController):
     started = Signal(str, int)
     progress = Signal(int, int)
     casesDone = Signal(object)
+    stepped = Signal(float)
     finished = Signal(object)
     failed = Signal(str)
     cancelled = Signal(int)
@@ -109,7 +124,7 @@ class SweepController(WorkerController):
         self.started_at = time.monotonic()
         self.message.emit("info", f"sweep of analysis '{analysis_id}': {len(cases)} cases "
                                   + ("in the worker thread" if workers == 1 else f"on up to {workers} processes"))
-        self._submit(_SweepJob(project, analysis_id, workers))
+        self._submit(_SweepJob(project, analysis_id, workers, len(cases)))
         self.started.emit(analysis_id, len(cases))
         return True
 
@@ -121,9 +136,10 @@ class SweepController(WorkerController):
 
     # ---- the job's signals (GUI thread) --------------------------------------------------------------
     def _on_progress(self, info) -> None:
-        done, total, new = info
+        done, total, new, fraction = info
         if new:
             self.casesDone.emit(new)
+        self.stepped.emit(fraction)
         self.progress.emit(done, total)
 
     def _on_done(self, result: SweepResult) -> None:

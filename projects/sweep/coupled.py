@@ -47,7 +47,8 @@ def _scenario_static(compiled, deck) -> tuple[float, str]:
 
 
 def run_case(project_json_text: str, analysis_id: str, train_id: str, speed: float,
-             f_cut: float | None = None, static: tuple | None = None, setup: CaseSetup | None = None) -> CaseResult:
+             f_cut: float | None = None, static: tuple | None = None, setup: CaseSetup | None = None,
+             progress=None) -> CaseResult:
     """Compile the analysis with this train and speed (m/s), run it to the end, and reduce it to a
     :class:`CaseResult`. Takes the project as JSON text so it ships to worker processes. ``f_cut``
     (Hz): the EN frequency limit the deck accelerations are low-passed at (:mod:`projects.sweep.en`);
@@ -55,8 +56,9 @@ def run_case(project_json_text: str, analysis_id: str, train_id: str, speed: flo
     reference (static deck displacement m, joint id) for the DAF; None: computed here
     (:func:`static_displacements`; :func:`projects.sweep.run_sweep` computes it once per train).
     ``setup``: the case's bridge variant and EN damping (:class:`~projects.sweep.case_setup.CaseSetup`;
-    None: the analysis as it is). Raises :class:`ProjectError` (picklable) when the case cannot be
-    compiled or run."""
+    None: the analysis as it is). ``progress``: called with each :class:`solver.Progress` of the
+    run (step 0 after the set-up, then every step; in this process only). Raises
+    :class:`ProjectError` (picklable) when the case cannot be compiled or run."""
     start = time.perf_counter()
     setup = setup or CaseSetup()
     project = case_project(project_json_text, analysis_id, train_id, speed, setup)
@@ -77,7 +79,7 @@ def run_case(project_json_text: str, analysis_id: str, train_id: str, speed: flo
 
     from ..compile import run_compiled
 
-    _, results = drain(run_compiled(compiled))
+    _, results = drain(run_compiled(compiled), progress)
     case = RunCase(results, np.asarray(deck, dtype=int), f_cut, static_measure(compiled, static_ref),
                    *setup.damping_ratios, effects=run_effects(project_json_text, aid, train_id, setup.variant),
                    annex_c=annex_c_of(project, project_json_text, aid, train_id, speed, setup.variant))

@@ -82,7 +82,7 @@ class _Finished:
             result = get()
         except ProjectError:
             raise
-        except Exception as error:  # noqa: BLE001 - reported with the case it ran (a worker's own traceback is not shown)
+        except Exception as error:  # noqa: BLE001 - reported with its case, never as a traceback
             raise self._failure(k, error) from error
         self.add(k, result)
 
@@ -107,12 +107,14 @@ class _Finished:
         return ProjectError([Problem("analysis", self.aid, "sweep", what, "analyses")], "the sweep failed")
 
 
-def _serial(text, aid, jobs, finished, cancel):
-    """``jobs``: per case, the arguments of :func:`run_case` after the project text and analysis id."""
+def _serial(text, aid, jobs, finished, cancel, on_step):
+    """``jobs``: per case, the arguments of :func:`run_case` after the project text and analysis id;
+    ``on_step(index, fraction)``: each step of the case running (None: not reported)."""
     for k, job in enumerate(jobs):
         if _cancelled(cancel):
             break
-        finished.take(k, lambda job=job: run_case(text, aid, *job))
+        steps = None if on_step is None else (lambda p, k=k: on_step(k, p.fraction))
+        finished.take(k, lambda job=job, steps=steps: run_case(text, aid, *job, progress=steps))
 
 
 def _pool(text, aid, jobs, workers, finished, cancel):
@@ -184,7 +186,8 @@ def _en_damping_error(aid: str, why: str) -> ProjectError:
 
 
 def run_sweep(project: Project, analysis_id=None, workers: int | None = None, scheduler=None, progress=None,
-              cancel=None, speeds=None, trains=None, fast: bool | None = None, on_case=None) -> SweepResult:
+              cancel=None, speeds=None, trains=None, fast: bool | None = None, on_case=None,
+              on_step=None) -> SweepResult:
     """Run every case of the analysis's sweep (:func:`sweep_cases`; ``speeds`` m/s and ``trains``
     override the project's).
 
@@ -193,7 +196,9 @@ def run_sweep(project: Project, analysis_id=None, workers: int | None = None, sc
     ``"tcp://host:8786"``, or a ``distributed.Client``): on that dask.distributed cluster instead.
     ``progress(done, total)`` is called as cases finish, after ``on_case(index, result)`` (the
     case's index in :func:`sweep_cases`, its :class:`~projects.sweep.cases.CaseResult`: in the order
-    they finish, which on a pool or cluster need not be case order); ``cancel`` (a callable returning True, or a
+    they finish, which on a pool or cluster need not be case order); ``on_step(index, fraction)``
+    after each solver step of the coupled case running when the cases run in this process
+    (``workers == 1``; the fraction of its steps done, 0 … 1); ``cancel`` (a callable returning True, or a
     ``threading.Event``) stops the cases not yet started and returns those that finished, with
     ``complete`` False. The results are the same whichever way the cases run. A case that fails
     other than with a :class:`ProjectError` (a worker process that ended, an unexpected exception)
@@ -278,7 +283,7 @@ def run_sweep(project: Project, analysis_id=None, workers: int | None = None, sc
             else:
                 workers = max(1, min(int(workers or os.cpu_count() or 1), n))
                 if workers == 1:
-                    _serial(text, aid, jobs, finished, cancel)
+                    _serial(text, aid, jobs, finished, cancel, on_step)
                 else:
                     _pool(text, aid, jobs, workers, finished, cancel)
     results = tuple(finished.done[k] for k in sorted(finished.done))

@@ -341,6 +341,18 @@ def test_each_case_is_reported_as_it_finishes(sprung, serial):
     assert parallel.cases == serial.cases and [seen[k] for k in sorted(seen)] == list(serial.cases)
 
 
+def test_the_steps_of_the_case_running_are_reported_on_one_worker(sprung, serial):
+    """``on_step(index, fraction)``: every step of each case in this process, 0 (after the set-up)
+    to 1, case after case; the results unchanged."""
+    steps = []
+    result = run_sweep(sprung, workers=1, speeds=SPEEDS, on_step=lambda k, fraction: steps.append((k, fraction)))
+    assert result.cases == serial.cases
+    for k, case in enumerate(serial.cases):
+        mine = [f for j, f in steps if j == k]
+        assert len(mine) == case.n_steps + 1 and mine[0] == 0.0 and mine[-1] == 1.0 and mine == sorted(mine)
+    assert [k for k, _ in steps] == sorted(k for k, _ in steps)
+
+
 class BrokenPool:
     """A process pool whose every case fails as when a worker process is killed (out of memory);
     monkeypatched in for ``concurrent.futures.ProcessPoolExecutor`` (tests/ui/test_sweep_view.py too)."""

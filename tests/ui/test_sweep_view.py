@@ -149,7 +149,8 @@ def test_the_gui_sweep_gives_the_numbers_of_run_sweep(make_view, qtbot):
     assert_same_cases(view.result.cases, expected.cases, rtol=1e-9)
     assert (view.result.analysis_id, view.result.total, view.result.complete, view.result.method) == (
         AID, 6, True, "modal moving-force")
-    assert progress[-1] == (6, 6) and view.bar.value() == 6 and "finished" in view.status.text()
+    assert progress[-1] == (6, 6) and view.bar.value() == view.bar.maximum() and "finished" in view.status.text()
+    assert view.bar.text() == "6 of 6 cases"
 
     for train in (OWN, "HSLM-A1"):
         cases = [c for c in expected.cases if c.train == train]
@@ -611,13 +612,13 @@ def test_run_and_cancel_are_in_view_at_the_default_window_size(make_view, qtbot)
 def test_a_running_sweep_shows_its_cases_and_the_time_left_as_they_finish(make_view, qtbot):
     """Three coupled cases on 1 worker: when the first case's result arrives (the sweep still going)
     its point is plotted and the status counts it, with the time elapsed and an estimate of the time
-    left; at the end all three points are plotted and clickable."""
+    left; at the end all three points are plotted."""
     view = make_view()
     set_sweep(view, [60.0, 62.0, 64.0], modal=False)
     first = []
 
     def at_first(done, total):
-        if not first:
+        if done and not first:
             x, _ = curve(view.panels["deck_acceleration"], OWN).data()
             first.append((done, total, list(x), view.status.text(), view.sweeper.is_running,
                           view.bar.value(), view.result))
@@ -625,12 +626,12 @@ def test_a_running_sweep_shows_its_cases_and_the_time_left_as_they_finish(make_v
     view.sweeper.progress.connect(at_first)
     assert view.run_sweep_blocking(timeout_s=120)
     (done, total, x, status, running, bar, result), = first
-    assert (done, total, running, bar, result) == (1, 3, True, 1, None)
+    assert (done, total, running, result) == (1, 3, True, None) and 100 <= bar < 200  # hundredths of a case
     assert x == pytest.approx([60.0 / KMH])
-    assert status.startswith("1 of 3 cases done · ") and " elapsed, about " in status and status.endswith(" left")
+    assert status.startswith("1 of 3 cases done") and " elapsed, about " in status and status.endswith(" left")
     x, _ = curve(view.panels["deck_acceleration"], OWN).data()
     np.testing.assert_allclose(x, [60.0 / KMH, 62.0 / KMH, 64.0 / KMH])
-    assert view.live is None and view.result.complete
+    assert view.live is None and view.result.complete and view.bar.value() == view.bar.maximum() == 300
 
 
 def test_progress_text_estimates_the_time_left_from_the_cases_done():
@@ -639,6 +640,9 @@ def test_progress_text_estimates_the_time_left_from_the_cases_done():
     assert progress_text(1, 7, 18.0, [15.0], 1) == "1 of 7 cases done · 0:18 elapsed, about 1:30 left"
     assert progress_text(3, 7, 18.0, [5.0, 6.0, 7.0], 2) == "3 of 7 cases done · 0:18 elapsed, about 0:12 left"
     assert progress_text(7, 7, 40.0, [5.0] * 7, 2) == "7 of 7 cases done · 0:40 elapsed"
+    # one worker: how far the case running is, its part of the time left deducted
+    assert progress_text(1, 7, 18.0, [15.0], 1, 0.4) == \
+        "1 of 7 cases done, case 2 at 40 % · 0:18 elapsed, about 1:24 left"
 
 
 @pytest.mark.parametrize("workers", [2, 1])
