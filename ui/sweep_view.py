@@ -841,6 +841,7 @@ class SweepView(LazyRefresh, QWidget):
     def _started(self, analysis_id: str, total: int) -> None:
         self.live, self._running = {}, 0.0
         self._plot()
+        self._show_summary()
         self._progress(0, total)
         self._ticker.start()
         self.run_button.setEnabled(False)
@@ -878,6 +879,7 @@ class SweepView(LazyRefresh, QWidget):
             self._set_result(result)
         else:
             self._plot()
+            self._show_summary()
         self.status.setText(text)
         self.run_button.setEnabled(self._row() is not None)
         self.cancel_button.setEnabled(False)
@@ -904,6 +906,8 @@ class SweepView(LazyRefresh, QWidget):
         stale = self.stale
         if stale:
             text += " — STALE: the project has changed since this sweep; run it again"
+        if self.live is not None:
+            text += " — a sweep is running: the plots show its cases as they finish"
         self.summary.setText(text)
         self.summary.setStyleSheet(MESSAGE_STYLE if stale else "")
 

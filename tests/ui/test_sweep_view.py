@@ -622,6 +622,7 @@ def test_a_running_sweep_shows_its_cases_and_the_time_left_as_they_finish(make_v
             x, _ = curve(view.panels["deck_acceleration"], OWN).data()
             first.append((done, total, list(x), view.status.text(), view.sweeper.is_running,
                           view.bar.value(), view.result))
+            assert view.summary.text().endswith("a sweep is running: the plots show its cases as they finish")
 
     view.sweeper.progress.connect(at_first)
     assert view.run_sweep_blocking(timeout_s=120)
@@ -632,6 +633,7 @@ def test_a_running_sweep_shows_its_cases_and_the_time_left_as_they_finish(make_v
     x, _ = curve(view.panels["deck_acceleration"], OWN).data()
     np.testing.assert_allclose(x, [60.0 / KMH, 62.0 / KMH, 64.0 / KMH])
     assert view.live is None and view.result.complete and view.bar.value() == view.bar.maximum() == 300
+    assert "running" not in view.summary.text()
 
 
 def test_progress_text_estimates_the_time_left_from_the_cases_done():
