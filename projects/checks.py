@@ -40,7 +40,8 @@ from .assessment import assessment_of
 from .document import Project
 from .catalogue import LIMIT_QUANTITIES
 
-__all__ = ["default_limit_ids", "limits_of", "line_speed_of", "check_sweep", "checks_to_csv", "any_failed"]
+__all__ = ["default_limit_ids", "limits_of", "line_speed_of", "check_sweep", "check_cases", "checks_to_csv",
+           "any_failed"]
 
 #: The default limits that do not depend on the site: keys of ``DEFAULT_LIMITS`` ("very good"
 #: comfort, the speed range — checked only with a ``line_speed`` —, the lateral frequency and the
@@ -98,13 +99,13 @@ def _finite(v) -> bool:
     return isinstance(v, (int, float)) and math.isfinite(v)
 
 
-def _rows(sweep_result) -> list[dict]:
+def _rows(cases) -> list[dict]:
     """One row per case for :func:`solver.design_checks.check`: train, speed (m/s), bridge variant
     (None: the nominal model), and for every metric that a limit quantity bounds
     (:attr:`solver.metrics.Metric.limits`) its value under the quantity's name where the case
     measured it, with its location in ``locations``."""
     rows = []
-    for c in sweep_result.cases:
+    for c in cases:
         row = {"train": c.train, "speed": float(c.speed), "variant": c.variant, "locations": {}}
         for key, metric in METRICS.items():
             value = c.values[key]
@@ -115,10 +116,10 @@ def _rows(sweep_result) -> list[dict]:
     return rows
 
 
-def _bridge_rows(sweep_result) -> dict:
-    """{limit quantity: bridge row of :func:`solver.design_checks.check`} of the sweep's bridge values
-    (none for a result without them)."""
-    bridge = getattr(sweep_result, "bridge", None) or {}
+def _bridge_rows(bridge) -> dict:
+    """{limit quantity: bridge row of :func:`solver.design_checks.check`} of bridge values {key:
+    :class:`~projects.sweep.cases.BridgeValue`} (none for None)."""
+    bridge = bridge or {}
     return {q: bridge[key].row() for key, metric in BRIDGE_METRICS.items() if key in bridge for q in metric.limits}
 
 
@@ -130,11 +131,18 @@ def check_sweep(project: Project, sweep_result, limits=None) -> list[CheckResult
     acceleration; None for metrics with no location), or the joint of a bridge value; ``variant``
     the governing case's bridge variant (None without variants, and for the bridge values). A bridge
     value that could not be computed is *not applicable* (``passed`` None, ``note`` says why)."""
+    return check_cases(project, sweep_result.cases, getattr(sweep_result, "bridge", None), limits)
+
+
+def check_cases(project: Project, cases, bridge=None, limits=None) -> list[CheckResult]:
+    """:func:`check_sweep` of :class:`~projects.sweep.cases.CaseResult` s and bridge values {key:
+    :class:`~projects.sweep.cases.BridgeValue`} (None: none) — a sweep's, or one run's
+    (:mod:`projects.run_checks`)."""
     limits = limits_of(project) if limits is None else list(limits)
-    rows = _rows(sweep_result)
+    rows = _rows(cases)
     if not rows or not limits:
         return []
-    return check(rows, limits, line_speed_of(project), _bridge_rows(sweep_result))
+    return check(rows, limits, line_speed_of(project), _bridge_rows(bridge))
 
 
 def any_failed(results) -> bool:

@@ -199,6 +199,17 @@ class PlotPanel(QWidget):
         self._extras.append(line)
         return line
 
+    def add_limit(self, limit, scale: float = 1.0, both_signs: bool = False, what: str = "") -> list[pg.InfiniteLine]:
+        """A design limit (:class:`solver.design_checks.Limit`) as a red dashed level at its value
+        times ``scale`` (the plot's unit per the limit's), at ± that with ``both_signs``, named in
+        the legend ("limit 3.5 m/s²: <name>", then ``what`` it bounds); returns the lines."""
+        levels = (1.0, -1.0) if both_signs else (1.0,)
+        sign = "±" if both_signs else ""
+        lines = [self.add_level(k * limit.value * scale, "#d62728", tip=f"{limit.name}: {sign}{limit.value:g} "
+                                f"{limit.unit} ({limit.source})") for k in levels]
+        self.add_legend_note(f"limit {sign}{limit.value:g} {limit.unit}: {limit.name}{what}")
+        return lines
+
     def add_legend_note(self, text: str, dashed: bool = True) -> None:
         """A legend entry without data (explains level lines: "static λ (dashed)")."""
         item = pg.PlotDataItem(pen=pg.mkPen((90, 90, 90), width=1, style=Qt.DashLine if dashed else Qt.SolidLine))

@@ -16,10 +16,16 @@
 * **Forces** — support reactions (kN, kN·m; the force the support exerts on the structure, global
   axes) of all supports for one component, and the local end forces of one output member.
 * **Envelopes** — maximum and minimum displacement and acceleration of every track joint against
-  its track coordinate s (m, from the first track joint).
+  its track coordinate s (m, from the first track joint). The acceleration is the run's own
+  (unfiltered: the EN-filtered peak is in Checks); for a_z, dashed lines at ± the project's deck
+  acceleration limits (:func:`projects.run_checks.run_limits`), none for stale results. A note above
+  the plots when the run had contact tension or loss of contact (:func:`projects.run_checks.contact_note`).
 * **Peaks** — the numbers of :func:`projects.summary.summarise` with where and when they occur,
   plus the peak car-body acceleration; **Wheels on members** — the member under each wheel, one
   row each time any wheel moves onto another member.
+* **Checks** — the EN checks one run answers, as a sweep of that one speed checks them
+  (:class:`ui.run_checks_view.RunChecksView`, :func:`projects.run_checks.run_checks`), computed
+  when the tab is shown; stale results or results without a stored project say so instead.
 
 Displacements are total (dead load included) unless "from the static state" is ticked (then the
 coupled static state the run starts from is subtracted: the train's dynamic share). Global z is up.
@@ -67,9 +73,12 @@ from PySide6.QtWidgets import (
 from projects import track_pick
 from projects.document import Project
 from projects.results_io import COMPONENTS, ResultsFile
+from projects.run_checks import contact_note, run_limits
 from projects.summary import VERTICAL, summarise
+from solver.metrics import METRICS
 
 from .plots import PlotPanel, color, link_x_ranges
+from .run_checks_view import RunChecksView
 from .table_model import Column, RowsAdapter, TableModel, TableView
 
 __all__ = ["ResultsView", "TrackLine"]
@@ -77,6 +86,13 @@ __all__ = ["ResultsView", "TrackLine"]
 #: Plot units of a joint component per quantity: (unit, factor from SI) for translations, rotations.
 _JOINT_UNITS = {"u": (("mm", 1e3), ("mrad", 1e3)), "v": (("m/s", 1.0), ("rad/s", 1.0)),
                 "a": (("m/s²", 1.0), ("rad/s²", 1.0))}
+#: The acceleration envelope's axis label by component (the envelopes are of the track's joints:
+#: the deck), saying the values are the run's own, not EN-filtered.
+_ACCELERATION_LABELS = {"uz": "deck vertical acceleration a_z, unfiltered",
+                        "ux": "deck longitudinal acceleration a_x, unfiltered",
+                        "uy": "deck lateral acceleration a_y, unfiltered"}
+#: A warning line's style (the stale banner, the contact note of the Envelopes tab).
+_WARNING_STYLE = "background:#fff3b0; color:#6b4e00; padding:3px;"
 _FORCES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 #: Member end-force components ("i Fz": end i, local z).
 _END_FORCES = tuple(f"{end} {c}" for end in ("i", "j") for c in _FORCES)
@@ -267,7 +283,7 @@ class ResultsView(QWidget):
 
         self.header = QLabel("No results: run an analysis (Analysis → Run).")
         self.stale_banner = QLabel("These results are stale: the project changed since this run. Run it again.")
-        self.stale_banner.setStyleSheet("background:#fff3b0; color:#6b4e00; padding:3px;")
+        self.stale_banner.setStyleSheet(_WARNING_STYLE)
         self.stale_banner.hide()
         self.relative = QCheckBox("displacements from the static state")
         self.relative.setToolTip("Subtract the coupled static state the run starts from (the train's dynamic share)")
@@ -289,7 +305,8 @@ class ResultsView(QWidget):
         self._tab_panels: dict[int, list[PlotPanel]] = {}
         # plots are drawn per tab, when the tab is shown (or a panel is asked for): "group" → draw
         self._draw = {"lambda": self._plot_lambda, "joint": self._plot_joint, "vehicle": self._plot_vehicle,
-                      "forces": self._plot_forces, "envelopes": self._plot_envelopes}
+                      "forces": self._plot_forces, "envelopes": self._plot_envelopes,
+                      "checks": lambda: self.checks_view.show_checks(self.results, self.run.stale)}
         self._tab_group: dict[int, str] = {}
         self._panel_group: dict[str, str] = {}
         self._outdated: set[str] = set()
@@ -299,6 +316,8 @@ class ResultsView(QWidget):
         self._build_forces_tab()
         self._build_envelope_tab()
         self._build_tables()
+        self.checks_view = RunChecksView(controller)
+        self._add_tab(self.checks_view, "Checks", [], "checks")
         link_x_ranges(p for p in self.plots.values() if p.time_axis)
         for panel in self.plots.values():
             panel.message.connect(lambda text: self.run.message.emit("info", text))
@@ -311,9 +330,15 @@ class ResultsView(QWidget):
         self.tabs.currentChanged.connect(lambda index: self._ensure(self._tab_group.get(index)))
 
         run_controller.resultsChanged.connect(self.set_results)
-        run_controller.staleChanged.connect(lambda stale: self.stale_banner.setVisible(stale))
+        run_controller.staleChanged.connect(self._stale_changed)
         controller.selectionChanged.connect(self._selection_changed)
         self.set_results(run_controller.current_results)
+
+    def _stale_changed(self, stale: bool) -> None:
+        """The banner, and the checks and limit lines again (stale results have none)."""
+        self.stale_banner.setVisible(stale)
+        self._outdated |= {"checks", "envelopes"}
+        self._ensure(self._tab_group.get(self.tabs.currentIndex()))
 
     # ---- building -----------------------------------------------------------------------------------
     def _panel(self, name, title, x_label, x_unit, y_label, y_unit, time_axis=True) -> PlotPanel:
@@ -383,6 +408,11 @@ class ResultsView(QWidget):
         panels = [self._panel("envelope_u", "Displacement envelope", "s", "m", "uz", "mm", time_axis=False),
                   self._panel("envelope_a", "Acceleration envelope", "s", "m", "uz", "m/s²", time_axis=False)]
         form = QFormLayout()
+        self.contact_note = QLabel()
+        self.contact_note.setWordWrap(True)
+        self.contact_note.setStyleSheet(_WARNING_STYLE)
+        self.contact_note.hide()
+        form.addRow(self.contact_note)
         form.addRow("component", self.envelope_combo)
         self._add_tab(self._stack(form, panels), "Envelopes", panels, "envelopes")
 
@@ -452,6 +482,9 @@ class ResultsView(QWidget):
         self.slider.setValue(0)
         self.slider.blockSignals(False)
         self._set_tables()
+        note = "" if rf is None else contact_note(rf)
+        self.contact_note.setText(note)
+        self.contact_note.setVisible(bool(note))
         for panel in self.plots.values():
             panel.plot.enableAutoRange()  # a new run: fit its data (the time plots then follow the first drawn)
         self._replot()
@@ -661,9 +694,15 @@ class ResultsView(QWidget):
                                        ("envelope_a", rf.envelope_a_min, rf.envelope_a_max, "a", 0.0)):
             panel = self.plots[name]
             unit, factor = _joint_unit(q, comp)
-            panel.set_axes(x_label=x_label, x_unit=x_unit, y_label=comp, y_unit=unit)
+            label = comp if q == "u" else _ACCELERATION_LABELS.get(comp, f"acceleration {comp}, unfiltered")
+            panel.set_axes(x_label=x_label, x_unit=x_unit, y_label=label, y_unit=unit)
             panel.add_curve("max", x, factor * (hi[rows, c] - shift))
             panel.add_curve("min", x, factor * (lo[rows, c] - shift))
+        if comp == COMPONENTS[VERTICAL]:
+            for lim in run_limits(rf, self.run.stale):
+                if lim.quantity in METRICS["deck_acceleration"].limits:
+                    self.plots["envelope_a"].add_limit(lim, both_signs=True, what=" (on the EN-filtered peak: "
+                                                       "see the Checks tab)")
 
     # ---- export ---------------------------------------------------------------------------------------
     def export_csv(self, plot_name: str, path) -> Path:

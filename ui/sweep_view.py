@@ -118,7 +118,8 @@ from .report_pdf import write_pdf
 from .sweep_worker import SweepController
 from .table_model import Column, RowsAdapter, TableModel, TableView
 
-__all__ = ["SweepView", "LimitsRows", "VariantsRows", "SectionsRows", "DEFAULT_STEP_KMH"]
+__all__ = ["SweepView", "LimitsRows", "VariantsRows", "SectionsRows", "DEFAULT_STEP_KMH", "CHECK_COLUMNS", "ListRows",
+           "check_failure"]
 
 #: Step (km/h) of a range made from a single speed (the analysis's own, or a one-speed list).
 DEFAULT_STEP_KMH = 10.0
@@ -208,7 +209,7 @@ class SectionsRows(_SweepRows):
         return {"end": SWEEP_SECTION.fields["end"].check.choices[0]}
 
 
-class _ListRows(RowsAdapter):
+class ListRows(RowsAdapter):
     """Read-only rows the view holds (sweep cases, check results): one text getter per column;
     ``failed(row)`` tints the ``result`` cell and gives it a tooltip."""
 
@@ -249,7 +250,7 @@ def _read_only(key: str, header: str, unit: str = "") -> Column:
     return Column(key, header, unit, kind="text", editable=False)
 
 
-_CHECK_COLUMNS = (
+CHECK_COLUMNS = (
     (_read_only("name", "check"), lambda r: r.name),
     (_read_only("result", "result"), lambda r: r.status),
     (_read_only("value", "value"), lambda r: "" if r.passed is None else _g(r.value)),
@@ -283,12 +284,12 @@ _CHECK_VARIANT = (_read_only("variant", "governing variant"), lambda r: r.varian
 
 
 def _check_columns(checks) -> tuple:
-    """The checks table: :data:`_CHECK_COLUMNS`, with the governing variant after the train when a
+    """The checks table: :data:`CHECK_COLUMNS`, with the governing variant after the train when a
     check names one."""
     if not has_variants(checks):
-        return _CHECK_COLUMNS
-    at = next(k for k, (c, _) in enumerate(_CHECK_COLUMNS) if c.key == "train") + 1
-    return (*_CHECK_COLUMNS[:at], _CHECK_VARIANT, *_CHECK_COLUMNS[at:])
+        return CHECK_COLUMNS
+    at = next(k for k, (c, _) in enumerate(CHECK_COLUMNS) if c.key == "train") + 1
+    return (*CHECK_COLUMNS[:at], _CHECK_VARIANT, *CHECK_COLUMNS[at:])
 
 
 def _case_columns(cases=()) -> tuple:
@@ -314,7 +315,7 @@ def _case_columns(cases=()) -> tuple:
 
 
 def _set_columns(model: TableModel, columns) -> None:
-    """Give a read-only table (a :class:`_ListRows`) these columns, if they differ (a model reset)."""
+    """Give a read-only table (a :class:`ListRows`) these columns, if they differ (a model reset)."""
     if [c.key for c, _ in columns] == [c.key for c in model.adapter.columns]:
         return
     model.beginResetModel()
@@ -537,22 +538,22 @@ class SweepView(LazyRefresh, QWidget):
         self.panels: dict[str, PlotPanel] = {
             key: PlotPanel(f"sweep_{key}", m.plot.title, "speed", "km/h", m.plot.label, m.plot.unit, time_axis=False)
             for key, m in METRICS.items() if m.plot is not None}
-        self.checks_model = TableModel(self.controller, _ListRows(lambda: self.checks, _CHECK_COLUMNS,
-                                                                  _check_failure), self)
+        self.checks_model = TableModel(self.controller, ListRows(lambda: self.checks, CHECK_COLUMNS,
+                                                                 check_failure), self)
         self.checks_table = TableView(self.checks_model)
-        self.cases_model = TableModel(self.controller, _ListRows(lambda: self.result.cases if self.result else [],
-                                                                 _case_columns()), self)
+        self.cases_model = TableModel(self.controller, ListRows(lambda: self.result.cases if self.result else [],
+                                                                _case_columns()), self)
         self.cases_table = TableView(self.cases_model)
-        self.bridge_model = TableModel(self.controller, _ListRows(self._bridge_rows, _BRIDGE_COLUMNS), self)
+        self.bridge_model = TableModel(self.controller, ListRows(self._bridge_rows, _BRIDGE_COLUMNS), self)
         self.bridge_table = TableView(self.bridge_model)
         #: the design values of the sweep shown (:func:`projects.sweep.effects.design_values`) and the
         #: (header, rows) of its tables
         self.design_values: list = []
         self._governing: tuple = ([], [])
         self._design: tuple = ([], [])
-        self.governing_model = TableModel(self.controller, _ListRows(lambda: self._governing[1], ()), self)
+        self.governing_model = TableModel(self.controller, ListRows(lambda: self._governing[1], ()), self)
         self.governing_table = TableView(self.governing_model)
-        self.design_model = TableModel(self.controller, _ListRows(lambda: self._design[1], ()), self)
+        self.design_model = TableModel(self.controller, ListRows(lambda: self._design[1], ()), self)
         self.design_table = TableView(self.design_model)
         self.enhancement_note = QLabel("no sweep run yet")
         self.enhancement_note.setWordWrap(True)
@@ -920,9 +921,7 @@ class SweepView(LazyRefresh, QWidget):
         for lim in limits:
             for key, panel in self.panels.items():
                 if lim.quantity in METRICS[key].limits:
-                    self.limit_lines.append(panel.add_level(lim.value * METRICS[key].plot.scale, "#d62728",
-                                                            tip=f"{lim.name}: {lim.value:g} {lim.unit}"))
-                    panel.add_legend_note(f"limit {lim.value:g} {lim.unit}: {lim.name}")
+                    self.limit_lines += panel.add_limit(lim, METRICS[key].plot.scale)
 
     def _resonances(self, k: int, train: str, variant: str | None = None) -> None:
         """Vertical dashed lines at the train's resonance speeds (km/h) on its variant's bridge, on every plot."""
@@ -1015,7 +1014,7 @@ class SweepView(LazyRefresh, QWidget):
             self.status.setText(f"export failed: {error}")
 
 
-def _check_failure(result) -> str | None:
+def check_failure(result) -> str | None:
     """Tooltip of a failed or not applicable check's result cell (None when it passed)."""
     if result.passed is None:
         return f"NOT APPLICABLE: {result.note}"

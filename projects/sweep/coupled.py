@@ -46,6 +46,16 @@ def _scenario_static(compiled, deck) -> tuple[float, str]:
     return peak, compiled.joint_ids[joint]
 
 
+def static_reference(project, compiled, deck, train_id: str) -> tuple[float, str | None]:
+    """The case's static reference (static deck displacement m, joint id) for the DAF: a scenario's
+    quasi-static run of the same traffic (:func:`_scenario_static`), else the train crawling alone
+    over the analysis's track (:func:`static_displacements`). ``compiled``: the case's analysis of
+    ``project``; ``deck``: its deck joints (:func:`~projects.sweep.case_setup.deck_joints`)."""
+    if compiled.analysis.other_trains:  # a scenario: the quasi-static run of the same traffic
+        return _scenario_static(compiled, deck)
+    return static_displacements(json.dumps(project.data, allow_nan=False), compiled.analysis_id, [train_id])[train_id]
+
+
 def run_case(project_json_text: str, analysis_id: str, train_id: str, speed: float,
              f_cut: float | None = None, static: tuple | None = None, setup: CaseSetup | None = None) -> CaseResult:
     """Compile the analysis with this train and speed (m/s), run it to the end, and reduce it to a
@@ -68,11 +78,8 @@ def run_case(project_json_text: str, analysis_id: str, train_id: str, speed: flo
     if f_cut is None:
         f_cut = en_cutoff(compiled.analysis.structure)
     f_cut = float(f_cut)
-    if compiled.analysis.other_trains:  # a scenario: the quasi-static run of the same traffic
-        static_ref = _scenario_static(compiled, deck)
-    else:
-        static_ref = static if static is not None else static_displacements(
-            json.dumps(project.data, allow_nan=False), analysis_row(project, analysis_id)["id"], [train_id])[train_id]
+    static_ref = static if static is not None and not compiled.analysis.other_trains else \
+        static_reference(project, compiled, deck, train_id)
     from solver.integrator import drain
 
     from ..compile import run_compiled
