@@ -239,9 +239,7 @@ class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
         layout.addLayout(top)
         layout.addWidget(split, 1)
 
-        controller.changed.connect(self.document_changed)
-        controller.replaced.connect(lambda: self.set_analysis(None))
-        controller.selectionChanged.connect(self.follow_selection)
+        self.follow_document()
         self.set_analysis(None)
 
     # ---- choosing --------------------------------------------------------------------------------
@@ -255,6 +253,11 @@ class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
         self.refresh()
 
     show_row = set_analysis
+
+    def reset(self) -> None:
+        """Another document: its first analysis, and the trains' preview fitted afresh."""
+        self.preview.reset()
+        super().reset()
 
     def _row(self) -> dict | None:
         return self.controller.project.find(TABLE, self._id) if self._id is not None else None
@@ -327,12 +330,25 @@ class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
         self.other_trains_model.refresh()
         self.add_train_button.setEnabled(row is not None)
         self.remove_train_button.setEnabled(self.other_trains_model.rowCount() > 0)
+        self._show_fields(project, row or {})  # no analysis: the (disabled) form empty, the defaults shown
         if row is None:
             self.form.show_problems({})
             self.other_problems.hide()
             self.hint.setText("No analysis: add one with New.")
             self.preview.clear()
             return
+        problems = self.controller.problems_of(TABLE, self._id)
+        self.form.show_problems(problems)
+        other = [f"{field}: {text}" if field else text for field, text in problems.items()
+                 if field not in self.form.messages]
+        self.other_problems.setText("\n".join(other))
+        self.other_problems.setVisible(bool(other))
+        self.hint.setText("Steps: …")
+        self._hint_timer.start()
+
+    def _show_fields(self, project, row: dict) -> None:
+        """Show ``row``'s values in the form's fields (an empty row: every field empty or at its
+        default, the references offered from ``project``)."""
         e, c = self.edits, self.choices
         speed = row.get("speed")
         is_number = isinstance(speed, (int, float)) and not isinstance(speed, bool)
@@ -351,14 +367,6 @@ class AnalysisEditor(LazyRefresh, RowEditor, QWidget):
             else:
                 default = "full" if key == "representation" else field.default
                 c[key].show_value(value if value is not None else default)
-        problems = self.controller.problems_of(TABLE, self._id)
-        self.form.show_problems(problems)
-        other = [f"{field}: {text}" if field else text for field, text in problems.items()
-                 if field not in self.form.messages]
-        self.other_problems.setText("\n".join(other))
-        self.other_problems.setVisible(bool(other))
-        self.hint.setText("Steps: …")
-        self._hint_timer.start()
 
     def refresh_hint(self) -> str:
         """Compile the analysis and show the solver's plan: steps, duration and warnings (the

@@ -60,16 +60,28 @@ class LazyRefresh:
 class RowEditor:
     """Mixin for an editor that shows one row of ``table`` at a time (put it before QWidget).
 
-    The subclass sets ``table`` and implements ``show_row(row_id)``; connecting
-    ``controller.selectionChanged`` to :meth:`follow_selection` makes the editor show the row
-    selected elsewhere (project tree, spreadsheets, model view); :meth:`choose` shows a row picked
-    in the editor and selects it everywhere.
+    The subclass sets ``table`` and implements ``show_row(row_id)``; :meth:`follow_document`
+    (called once the widgets are built) makes the editor re-read the document on every change
+    (``document_changed``, :class:`LazyRefresh`), start afresh on another document (:meth:`reset`)
+    and show the row selected elsewhere (:meth:`follow_selection`: project tree, spreadsheets,
+    model view); :meth:`choose` shows a row picked in the editor and selects it everywhere.
     """
 
     table: str = ""
 
     def show_row(self, row_id) -> None:  # pragma: no cover - abstract
         raise NotImplementedError
+
+    def follow_document(self) -> None:
+        """Follow the controller's document: its changes, its replacement and the shared selection."""
+        self.controller.changed.connect(self.document_changed)
+        self.controller.replaced.connect(self.reset)
+        self.controller.selectionChanged.connect(self.follow_selection)
+
+    def reset(self) -> None:
+        """Another document (New, Open): show its first row, as an editor just opened on it does (a
+        subclass also forgets what it keeps of the last document: a preview, a plot's zoom)."""
+        self.show_row(None)
 
     def follow_selection(self, table: str, ids: list, source) -> None:
         if (table == self.table and len(ids) == 1 and source is not self

@@ -277,6 +277,15 @@ class IrregularityEditor(PointsRowEditor):
 
     set_irregularity = PointsRowEditor.show_row
 
+    def reset(self) -> None:
+        """Another document: its first irregularity, no preview, the generator at its defaults and
+        the plot fitted afresh."""
+        self._preview = None
+        self.generator.show_row(DEFAULT_PSD)
+        self.generator.form.show_problems({})
+        self.plot.reset()
+        super().reset()
+
     def _profile(self, row: dict) -> tuple[Irregularity | None, list[str]]:
         """:func:`profile_of`, remembered for the last row content (ids aside): a generated
         profile takes ~0.1–0.5 s, and the editor refreshes on every change of the document."""

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from PySide6.QtCore import QSettings, Qt
+from PySide6.QtCore import QSettings, Qt, QTimer
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QDockWidget, QFileDialog, QLabel, QMainWindow, QMessageBox, QTabWidget
 
@@ -47,6 +47,8 @@ from .vehicle_editor import VehicleEditor
 
 APP_NAME = "VTSI"
 MAX_RECENT = 8
+#: How long a status-bar message stays (ms); another document (New, Open) clears it at once.
+MESSAGE_MS = 10000
 FILE_FILTER = "VTSI projects (*.vtsi.json *.json);;All files (*)"
 EDITOR_TABS = (("vehicles", "Vehicles"), ("trains", "Trains"), ("irregularities", "Irregularities"),
                ("speed_profiles", "Speed profiles"), ("analyses", "Analyses"))
@@ -143,12 +145,17 @@ class MainWindow(QMainWindow):
 
         self.status_text = QLabel("")
         self.statusBar().addWidget(self.status_text, 1)
+        self.status_timer = QTimer(self)
+        self.status_timer.setSingleShot(True)
+        self.status_timer.setInterval(MESSAGE_MS)
+        self.status_timer.timeout.connect(self.clear_message)
         self.run_status = RunStatus(self.run)
         self.statusBar().addPermanentWidget(self.run_status)
         self._build_menus()
 
         self.autosaver = Autosaver(c, self.recovery_dir, autosave_ms, self)
         c.message.connect(self.show_message)
+        c.replaced.connect(self.clear_message)
         c.selectionChanged.connect(self._selection_changed)
         c.undo_stack.cleanChanged.connect(lambda _: self._update_title())
         c.pathChanged.connect(lambda _: self._update_title())
@@ -260,7 +267,14 @@ class MainWindow(QMainWindow):
         self.status_text.setText(text.splitlines()[0] if len(text.splitlines()) <= 1 else
                                  " ".join(line.strip() for line in text.splitlines()[:3]))
         self.status_text.setToolTip(text)
+        self.status_timer.start()
         self.log.add(text)
+
+    def clear_message(self) -> None:
+        """Empty the status bar's message (its time is up, or another document is shown; the log keeps it)."""
+        self.status_timer.stop()
+        self.status_text.setText("")
+        self.status_text.setToolTip("")
 
     def _restore_layout(self) -> None:
         geometry = self.settings.value("mainWindow/geometry")

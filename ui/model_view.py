@@ -3,7 +3,11 @@
 What is drawn (each kind of thing is one pyqtgraph item fed with numpy
 arrays, so a 10⁴-member model draws as fast as a small one):
 
-- joints: small grey dots; supports (joints with any restraint letter): red triangles;
+- joints: small grey dots; supports (joints with any restraint letter) in red, by the translations
+  they hold (:func:`support_kind`; a legend names the kinds drawn, a tooltip each support's joint and
+  letters): x, y and z held ("fixed"), a filled triangle on a ground line; z held but not both x and
+  y (a "roller", e.g. "z", "yz", "yzX"), an open triangle on two rollers; z free (only lateral,
+  longitudinal or rotational letters: "other"), an open square;
 - members: blue lines; rigid links: thin dashed grey lines;
 - springs: green lines between their joints with a diamond at the middle; a
   spring to ground is a diamond at its joint;
@@ -44,6 +48,10 @@ Mouse and keys
   track (refused, with a message, if it is not connected to an end of the
   chain or not collinear with it: :func:`projects.track_pick.add_pick`);
   Enter (or switching the mode off) creates the track, Esc drops the picks.
+
+Fit frames the bridge, its joints (every member, link and spring ends at them), not the trains
+waiting on an approach nor a deflected shape. New and Open drop what the view held of the last
+document: the track picks, the note under the view, the results overlays; the new one is fitted.
 """
 from __future__ import annotations
 
@@ -51,7 +59,8 @@ import math
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QRectF, Qt
+from PySide6.QtGui import QPainterPath
 from PySide6.QtWidgets import QComboBox, QHBoxLayout, QLabel, QPushButton, QVBoxLayout, QWidget
 
 from projects.changes import EVERYTHING, Change
@@ -72,6 +81,12 @@ _TITLES = {"elevation": "Elevation (x–z)", "plan": "Plan (x–y)", "isometric"
 _AXES = {"elevation": ("x [m]", "z [m]"), "plan": ("x [m]", "y [m]"), "isometric": ("", "")}
 #: Click tolerance (screen pixels) for picking joints and members.
 PICK_PIXELS = 6
+#: Fit: the margin around the bridge (a fraction of its extent, each side), and the least half
+#: extent (m) framed (a model that is one joint, or a flat line seen side-on).
+FIT_PADDING = 0.05
+FIT_MIN_HALF = 1.0
+#: What Fit frames when there is nothing to draw (m, view coordinates).
+EMPTY_RANGE = ((0.0, 10.0), (-1.0, 1.0))
 
 _MEMBER_PEN = pg.mkPen(40, 90, 200, width=1.5)
 _LINK_PEN = pg.mkPen(120, 120, 120, width=1, style=Qt.DashLine)
@@ -82,6 +97,53 @@ _PICK_PEN = pg.mkPen(220, 0, 220, width=5)
 _DEFORMED_PEN = pg.mkPen(220, 30, 30, width=1.5)
 _TRACK_BRUSH, _SELECTED_BRUSH = pg.mkBrush(255, 140, 0), pg.mkBrush(255, 200, 0)
 _WHEEL_BRUSH = pg.mkBrush(0, 0, 0)
+_SUPPORT_PEN = pg.mkPen(210, 30, 30, width=1.5)
+_SUPPORT_FILL, _SUPPORT_OPEN = pg.mkBrush(210, 30, 30), pg.mkBrush(255, 255, 255)
+#: Screen size (px) of a support symbol: its apex at the joint, the rest below it.
+SUPPORT_PIXELS = 22
+
+
+def _support_path(rollers: bool) -> QPainterPath:
+    """A support symbol in pyqtgraph's unit box (y down): a triangle with its apex at the joint on a
+    ground line, or (``rollers``) a smaller one on two small circles above the line."""
+    path = QPainterPath()
+    base = 0.3 if rollers else 0.4
+    path.moveTo(0.0, 0.0)
+    path.lineTo(-base, base)
+    path.lineTo(base, base)
+    path.closeSubpath()
+    if rollers:
+        for x in (-0.15, 0.15):
+            path.addEllipse(QRectF(x - 0.08, 0.31, 0.16, 0.16))
+    path.moveTo(-0.48, 0.49)
+    path.lineTo(0.48, 0.49)
+    return path
+
+
+#: Support kind → (legend text, symbol, brush); the kinds of :func:`support_kind`.
+SUPPORT_KINDS = {
+    "fixed": ("fixed support: x, y, z held", _support_path(False), _SUPPORT_FILL),
+    "roller": ("roller: z held, free to slide", _support_path(True), _SUPPORT_OPEN),
+    "other": ("restraint with z free", "s", _SUPPORT_OPEN),
+}
+
+
+def support_kind(restraint) -> str | None:
+    """How a joint with ``restraint`` is drawn (docs/project-format.md: the letters x, y, z hold the
+    translations, X, Y, Z the rotations): "fixed" (x, y and z held), "roller" (z held, x or y free),
+    "other" (letters, but z free); None without a restraint letter."""
+    letters = set(restraint) & set("xyzXYZ") if isinstance(restraint, str) else set()
+    if not letters:
+        return None
+    if "z" not in letters:
+        return "other"
+    return "fixed" if {"x", "y"} <= letters else "roller"
+
+
+def support_tip(x=None, y=None, data=None) -> str:
+    """The tooltip of a support drawn at (x, y) whose ``data`` is (joint id, kind, restraint)."""
+    joint, kind, restraint = data
+    return f"joint {joint}: {SUPPORT_KINDS[kind][0]} (restraint \"{restraint}\")"
 
 
 #: The tables the view draws (every field of their rows may matter) and the fields of an analysis
@@ -124,7 +186,8 @@ class ModelGeometry:
 
     joint_ids : drawable joints (numeric x, y, z), in table order; xyz : (nj, 3) m;
     joint_rows : (nj,) row of each in the joints table (to read per-row results);
-    restrained : (nj,) bool, any restraint letter;
+    restraints : (nj,) each joint's restraint (its text, "" if none); supports : indices of the
+    joints with a restraint letter, and support_kinds their :func:`support_kind`;
     member_ids, member_ends : drawable members and their (nm, 2) joint indices;
     spring_ends : (ns, 2) joint indices of joint-to-joint springs; spring_ground : joints of springs to ground;
     link_ends : (nl, 2) joint indices of rigid links (master, slave);
@@ -149,9 +212,10 @@ class ModelGeometry:
             if isinstance(row, dict) and self._joint(row.get("id")) is not None:
                 first.setdefault(row["id"], (r, row))
         self.joint_rows = np.array([first[j][0] for j in self.joint_ids], dtype=np.intp)
-        restraints = [first[j][1].get("restraint") for j in self.joint_ids]
-        self.restrained = np.array([isinstance(c, str) and any(ch in "xyzXYZ" for ch in c) for c in restraints],
-                                   dtype=bool)
+        self.restraints = [first[j][1].get("restraint") or "" for j in self.joint_ids]
+        kinds = [support_kind(r) for r in self.restraints]
+        self.supports = np.array([k for k, kind in enumerate(kinds) if kind], dtype=np.intp)
+        self.support_kinds = [kinds[k] for k in self.supports]
         self.member_ids, self.member_ends = self._pairs(project.table("members"), "i", "j")
         self.member_index: dict = {}
         for k, mid in enumerate(self.member_ids):
@@ -228,7 +292,7 @@ class ModelView(QWidget):
     ``joints_item``, ``supports_item``, ``members_item``, ``links_item``,
     ``springs_item``, ``spring_markers_item``, ``tracks_item``, ``track_arrows``
     (track id → ArrowItem), ``wheels_item``, ``selected_joints_item``,
-    ``selected_members_item``, ``pick_item``, ``deformed_item``. Lines are
+    ``selected_members_item``, ``pick_item``, ``deformed_item``, and the supports' ``legend``. Lines are
     PlotCurveItems with ``connect="pairs"``: two points per segment.
     """
 
@@ -262,7 +326,8 @@ class ModelView(QWidget):
         self.pick_item = _curve(_PICK_PEN, 7)
         self.joints_item = _scatter("o", 4, pg.mkBrush(90, 90, 90), 8)
         self.spring_markers_item = _scatter("d", 9, pg.mkBrush(20, 150, 60), 9)
-        self.supports_item = _scatter("t1", 12, pg.mkBrush(210, 30, 30), 10)
+        self.supports_item = _scatter("t1", SUPPORT_PIXELS, _SUPPORT_FILL, 10, pen=_SUPPORT_PEN)
+        self.supports_item.setData(hoverable=True, tip=support_tip)
         self.wheels_item = _scatter("o", 8, _WHEEL_BRUSH, 11, pen=pg.mkPen("w"))
         self.selected_joints_item = _scatter("o", 10, _SELECTED_BRUSH, 12, pen=pg.mkPen("k"))
         for item in (self.links_item, self.members_item, self.tracks_item, self.springs_item, self.deformed_item,
@@ -270,6 +335,10 @@ class ModelView(QWidget):
                      self.supports_item, self.wheels_item, self.selected_joints_item):
             self.plot.addItem(item)
         self.track_arrows: dict = {}
+        self.legend = pg.LegendItem(offset=(10, 10), brush=pg.mkBrush(255, 255, 255, 210), labelTextColor="k")
+        self.legend.setParentItem(self.view_box)
+        self._support_samples = {kind: _scatter(symbol, SUPPORT_PIXELS, brush, 0, pen=_SUPPORT_PEN)
+                                 for kind, (_text, symbol, brush) in SUPPORT_KINDS.items()}
 
         self.projection_box = QComboBox()
         for name, title in _TITLES.items():
@@ -325,8 +394,16 @@ class ModelView(QWidget):
         self.fit()
 
     def fit(self) -> None:
-        """Zoom to show the whole model."""
-        self.view_box.autoRange(padding=0.05)
+        """Frame the bridge: its joints (members, links and springs end at them), with a margin
+        (:data:`FIT_PADDING`); not the trains' wheels (a train waits on the approach) nor a deflected
+        shape. No joints drawn: :data:`EMPTY_RANGE`."""
+        x_range, y_range = EMPTY_RANGE
+        if len(self._xy):
+            lo, hi = self._xy.min(axis=0), self._xy.max(axis=0)
+            middle, half = 0.5 * (lo + hi), np.maximum(0.5 * (hi - lo), FIT_MIN_HALF)
+            (x0, y0), (x1, y1) = middle - half, middle + half
+            x_range, y_range = (x0, x1), (y0, y1)
+        self.view_box.setRange(xRange=x_range, yRange=y_range, padding=FIT_PADDING)
 
     @staticmethod
     def _segments(item: pg.PlotCurveItem, xy: np.ndarray, ends: np.ndarray) -> None:
@@ -342,7 +419,7 @@ class ModelView(QWidget):
         xy = self.to_view(g.xyz)
         self._xy = xy
         self._points(self.joints_item, xy)
-        self._points(self.supports_item, xy[g.restrained])
+        self._draw_supports(xy)
         self._segments(self.members_item, xy, g.member_ends)
         self._segments(self.links_item, xy, g.link_ends)
         self._segments(self.springs_item, xy, g.spring_ends)
@@ -355,6 +432,19 @@ class ModelView(QWidget):
         self._draw_deformed()
         self._draw_picks()
         self._highlight(*self.controller.selection, None)
+
+    def _draw_supports(self, xy: np.ndarray) -> None:
+        """The supports, each kind its symbol; the legend names the kinds drawn."""
+        g = self.model_geometry
+        kinds = g.support_kinds
+        self.supports_item.setData(pos=xy[g.supports], symbol=[SUPPORT_KINDS[k][1] for k in kinds],
+                                   brush=[SUPPORT_KINDS[k][2] for k in kinds],
+                                   data=[(g.joint_ids[j], k, g.restraints[j]) for j, k in zip(g.supports, kinds)])
+        self.legend.clear()
+        for kind, (text, _symbol, _brush) in SUPPORT_KINDS.items():
+            if kind in kinds:
+                self.legend.addItem(self._support_samples[kind], text)
+        self.legend.setVisible(bool(kinds))
 
     def _draw_arrows(self) -> None:
         for arrow in self.track_arrows.values():
@@ -425,6 +515,7 @@ class ModelView(QWidget):
 
     def _document_replaced(self) -> None:
         self.cancel_track()
+        self.status_label.setText("")
         self._deformed = None
         self._wheel_points = self._wheel_trains = None
         self._fit_pending = True

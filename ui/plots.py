@@ -175,6 +175,15 @@ class PlotPanel(QWidget):
         self._curves, self._extras, self._color = [], [], 0
         self.readout_label.setText(" ")
 
+    def reset(self) -> None:
+        """Empty, as first shown: no curves, no cursor, pyqtgraph's first range (0 to 1 on both
+        axes), and the next data drawn fitted (another document: nothing of the last one's data,
+        zoom or extent is kept)."""
+        self.clear()
+        self.set_cursor(None)
+        self.plot.vb.setRange(xRange=(0.0, 1.0), yRange=(0.0, 1.0), padding=0.0)
+        self.plot.enableAutoRange()
+
     def add_curve(self, name: str, x, y, color_: str | None = None) -> pg.PlotDataItem:
         """Add a curve (in the legend, the readout and the CSV export); returns the item.
 

@@ -199,9 +199,7 @@ class PointsRowEditor(LazyRefresh, RowEditor, QWidget):
         splitter.addWidget(plot)
         splitter.setStretchFactor(1, 1)
         QVBoxLayout(self).addWidget(splitter)
-        self.controller.changed.connect(self.document_changed)
-        self.controller.replaced.connect(lambda: self.show_row(None))
-        self.controller.selectionChanged.connect(self.follow_selection)
+        self.follow_document()
         self.show_row(None)
 
     def current_id(self):

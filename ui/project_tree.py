@@ -4,6 +4,9 @@ problems count; and the properties panel (right dock): the fields of the selecte
 Clicking a table opens its spreadsheet (``tableActivated``); clicking a row
 selects it everywhere (``controller.select``). Tables with more than
 ``MAX_CHILDREN`` rows list the first ones and say how many more there are.
+A document opened (and New) shows the tables of at most ``EXPAND_ROWS`` rows
+expanded and the larger ones (a mesh's joints and members) collapsed, nothing selected;
+edits keep what the user expanded.
 """
 from __future__ import annotations
 
@@ -20,6 +23,8 @@ from projects.document import TABLES
 from .columns import TITLES
 
 MAX_CHILDREN = 200
+#: Tables of at most this many rows are shown expanded when a document is shown.
+EXPAND_ROWS = 20
 TABLE_ROLE = Qt.UserRole
 ID_ROLE = Qt.UserRole + 1
 
@@ -46,8 +51,17 @@ class ProjectTree(QTreeWidget):
         self._bad: set = set()
         self.itemClicked.connect(self._clicked)
         controller.changed.connect(self.refresh)
+        controller.replaced.connect(self.reset)
         controller.selectionChanged.connect(self._select)
+        self.reset()
+
+    def reset(self) -> None:
+        """Show the controller's (new) document: small tables expanded, large ones collapsed
+        (``EXPAND_ROWS``), nothing selected."""
         self.refresh()
+        self.clearSelection()
+        for table, item in self._tables.items():
+            item.setExpanded(len(self.controller.project.ids(table)) <= EXPAND_ROWS)
 
     def refresh(self, change: Change = EVERYTHING) -> None:
         """Re-read the tables whose ids (or order, or problem marker) ``change`` may have altered."""

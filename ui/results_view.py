@@ -453,14 +453,15 @@ class ResultsView(QWidget):
         self.slider.blockSignals(False)
         self._set_tables()
         for panel in self.plots.values():
-            panel.plot.enableAutoRange()  # a new run: fit its data (the time plots then follow the first drawn)
+            if rf is None:  # empty plots, without a cursor, at the first range (not the last run's)
+                panel.reset()
+            else:  # a new run: fit its data (the time plots then follow the first drawn)
+                panel.plot.enableAutoRange()
         self._replot()
         if rf is None:
             self.header.setText("No results: run an analysis (Analysis → Run).")
             self.header.setToolTip("")
             self.time_label.setText("t = – s")
-            for panel in self.plots.values():
-                panel.set_cursor(None)
         else:
             validity = "valid" if rf.valid else f"CONTACT TENSION at {len(rf.contact_tension)} wheel(s): not valid"
             if rf.contact_loss:

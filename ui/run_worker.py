@@ -515,7 +515,7 @@ def _clock(seconds: float) -> str:
 
 class RunStatus(QWidget):
     """Status-bar widget: progress bar, elapsed / remaining time and Cancel while a run goes; the
-    outcome of the last run afterwards."""
+    outcome of the last run afterwards, until another document is shown (New, Open)."""
 
     def __init__(self, run: RunController, parent=None):
         super().__init__(parent)
@@ -538,6 +538,12 @@ class RunStatus(QWidget):
         run.finished.connect(lambda rf: self._ended(f"finished ({rf.n_steps} steps)"))
         run.failed.connect(lambda _: self._ended("failed: see the log"))
         run.cancelled.connect(lambda: self._ended("cancelled"))
+        run.controller.replaced.connect(self._document_replaced)
+
+    def _document_replaced(self) -> None:
+        """Another document: the last run's outcome is not its (a run going is being cancelled: that says so)."""
+        if not self.run.is_running:
+            self.label.setText("")
 
     def _running(self, on: bool) -> None:
         self.bar.setVisible(on)

@@ -150,6 +150,11 @@ class SpeedProfileEditor(PointsRowEditor):
 
     set_profile = PointsRowEditor.show_row
 
+    def reset(self) -> None:
+        """Another document: its first profile, the plot fitted afresh."""
+        self.plot.reset()
+        super().reset()
+
     # ---- showing ---------------------------------------------------------------------------------
     def _show(self, row: dict | None) -> None:
         """The by, headers, messages and plot of ``row``."""

@@ -389,7 +389,7 @@ class SweepView(LazyRefresh, QWidget):
         self.sweeper.failed.connect(lambda text: self._ended("failed: " + text.splitlines()[0]))
         self.sweeper.cancelled.connect(lambda n: self._ended(f"cancelled after {n} cases"))
         controller.changed.connect(self.document_changed)
-        controller.replaced.connect(lambda: self._set_result(None))
+        controller.replaced.connect(self._document_replaced)
         self.refresh()
 
     # ---- building ------------------------------------------------------------------------------------
@@ -817,6 +817,17 @@ class SweepView(LazyRefresh, QWidget):
         self.status.setText(text)
         self.run_button.setEnabled(self._row() is not None)
         self.cancel_button.setEnabled(False)
+
+    def _document_replaced(self) -> None:
+        """Another document (New, Open): nothing of the last one's sweep (result, progress, status),
+        its first analysis, speeds edited as a range, the plots fitted afresh."""
+        self._mode = "range"
+        self.status.setText("")
+        self.bar.reset()
+        for panel in self.panels.values():
+            panel.reset()
+        self.analysis.set_choices([])
+        self._set_result(None)
 
     # ---- results -----------------------------------------------------------------------------------------
     def _set_result(self, result: SweepResult | None) -> None:

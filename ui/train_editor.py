@@ -230,8 +230,7 @@ class TrainEditor(LazyRefresh, RowEditor, QWidget):
         layout.addLayout(top)
         layout.addWidget(split, 1)
 
-        controller.changed.connect(self.document_changed)
-        controller.selectionChanged.connect(self.follow_selection)
+        self.follow_document()
         self.refresh()
 
     # ---- what is shown ------------------------------------------------------------------------
@@ -241,6 +240,11 @@ class TrainEditor(LazyRefresh, RowEditor, QWidget):
         self.refresh()
 
     show_row = set_train
+
+    def reset(self) -> None:
+        """Another document: its first train, and its first vehicle for Add car."""
+        self.vehicle.clear()
+        super().reset()
 
     def refresh(self) -> None:
         project = self.controller.project

@@ -344,8 +344,7 @@ class VehicleEditor(LazyRefresh, RowEditor, QWidget):
         layout.addWidget(split, 1)
         layout.addWidget(self.problem_label)
 
-        controller.changed.connect(self.document_changed)
-        controller.selectionChanged.connect(self.follow_selection)
+        self.follow_document()
         self.refresh()
 
     @staticmethod

@@ -11,9 +11,11 @@ from PySide6.QtCore import QPoint, QPointF, Qt
 from PySide6.QtTest import QTest
 
 from projects.changes import EVERYTHING
+from projects.commands import SetCell
 from projects.document import Project
+from projects.examples import list_examples
 from ui.document import DocumentController
-from ui.model_view import PROJECTIONS, ModelView
+from ui.model_view import EMPTY_RANGE, PROJECTIONS, SUPPORT_KINDS, ModelView, support_kind, support_tip
 
 EXAMPLES = ["paper-two-span", "ss-beam-sprung-mass", "ss-beam-moving-force", "viaduct-3d"]
 TOL = 0.5  # pick tolerance in m for the tests (the view's default is PICK_PIXELS screen pixels)
@@ -292,7 +294,7 @@ def test_shift_drag_draws_a_box(qtbot, l_view):
     view.show()
     qtbot.waitExposed(view)
     _fit_and_settle(qtbot, view)
-    a, b = _pixel(view, -1.0, -1.0), _pixel(view, 25.0, 1.0)
+    a, b = _pixel(view, -0.5, -0.5), _pixel(view, 25.0, 1.0)  # Fit leaves 5 % of the extent around the model
     viewport = view.plot.viewport()
     QTest.mousePress(viewport, Qt.LeftButton, Qt.ShiftModifier, a)
     for t in np.linspace(0.1, 1.0, 6):
@@ -464,3 +466,67 @@ def test_ten_thousand_members_build(qtbot, qapp):
     view.select_box(-0.5, -0.5, 1.5, 1.5)
     assert sorted(controller.selection[1]) == ["X0_0", "X0_1", "Y0_0", "Y1_0"]
     controller.deleteLater()
+
+
+@pytest.mark.parametrize("name", list_examples())
+def test_fit_frames_the_bridge_not_the_trains(qtbot, controller_for, name):
+    """Fit shows the bridge across the view: the x range seen is within 10 % of the joints' x extent
+    (the trains, waiting on the approach at t = 0, are left out), every joint inside it."""
+    controller = controller_for(name)
+    view = _view(qtbot, controller)
+    view.resize(800, 400)
+    view.show()
+    qtbot.waitExposed(view)
+    _fit_and_settle(qtbot, view)
+    x = _xy(view.joints_item)[:, 0]
+    (x0, x1), _ = view.view_box.viewRange()
+    assert x0 < x.min() and x1 > x.max()
+    assert x1 - x0 <= 1.1 * (x.max() - x.min()) * (1 + 1e-9)
+    view.close()
+
+
+def test_fit_of_an_empty_model_and_of_one_joint(qtbot, qapp):
+    """Nothing drawn: Fit shows EMPTY_RANGE; one joint: at least a metre each way around it."""
+    controller = DocumentController(Project.new())
+    view = _view(qtbot, controller)
+    (x0, x1), (y0, y1) = view.view_box.viewRange()
+    assert x0 <= EMPTY_RANGE[0][0] and x1 >= EMPTY_RANGE[0][1] and y0 <= EMPTY_RANGE[1][0] and y1 >= EMPTY_RANGE[1][1]
+    p = Project.new()
+    p.data["joints"] = [{"id": "A", "x": 50.0, "y": 0.0, "z": 3.0}]
+    controller.replace(p)
+    (x0, x1), (y0, y1) = view.view_box.viewRange()
+    assert x0 <= 49.0 and x1 >= 51.0 and y0 <= 2.0 and y1 >= 4.0 and x1 - x0 < 10.0
+    controller.deleteLater()
+
+
+def test_supports_are_drawn_by_the_translations_they_hold(l_view):
+    """"xyzX" (x, y, z held) is a filled fixed support, "yz" a roller (open, on rollers), "X" (z free)
+    an open square; the legend names the kinds drawn and each support's tooltip its joint and letters."""
+    view, controller, _ = l_view
+    assert [support_kind(r) for r in ("xyz", "xyzXYZ", "z", "yz", "yzX", "X", "x", "", None)] == \
+        ["fixed", "fixed", "roller", "roller", "roller", "other", "other", None, None]
+    controller.push(SetCell("joints", "J7", "restraint", "X"))
+    points = view.supports_item.points()
+    drawn = {p.data()[0]: p for p in points}
+    assert sorted(drawn) == ["J1", "J4", "J7"]
+    fixed, roller, other = drawn["J1"], drawn["J4"], drawn["J7"]
+    assert fixed.symbol() is SUPPORT_KINDS["fixed"][1] and roller.symbol() is SUPPORT_KINDS["roller"][1]
+    assert other.symbol() == "s"
+    assert fixed.symbol() is not roller.symbol()
+    assert fixed.brush().color() != roller.brush().color()  # filled and open
+    legend = [label.text for _sample, label in view.legend.items]
+    assert legend == [SUPPORT_KINDS[k][0] for k in ("fixed", "roller", "other")]
+    assert support_tip(data=fixed.data()) == 'joint J1: fixed support: x, y, z held (restraint "xyzX")'
+    assert "roller" in support_tip(data=roller.data()) and '"yz"' in support_tip(data=roller.data())
+    controller.replace(Project.new())
+    assert len(view.supports_item.points()) == 0 and not view.legend.isVisible()
+
+
+def test_new_document_drops_the_track_note(l_view):
+    """The note under the view ("Created track …") belongs to the document it was made in."""
+    view, controller, _ = l_view
+    controller.select("members", ["M1", "M2"])
+    assert view.track_from_selection() is not None
+    assert "Created track" in view.status_label.text()
+    controller.replace(_l_project())
+    assert view.status_label.text() == ""
