@@ -468,11 +468,11 @@ class RunController(WorkerController):
             self.staleChanged.emit(stale)
 
     def _document_replaced(self) -> None:
-        """Another document: stop a run of the old one and forget its results."""
+        """Another document: stop a run of the old one and forget its results (the results view
+        starts afresh, also when there were none: a zoomed empty plot)."""
         if self.is_running:
             self.cancel()
-        if self.current_results is not None:
-            self._set_results(None)
+        self._set_results(None)
 
     def _save_beside_project(self) -> None:
         """The project was saved under a (new) name: write the current results beside it too, if they

@@ -52,6 +52,8 @@ def test_new_and_open_leave_nothing_of_the_last_example(window):  # noqa: F811 -
     sweep_plot = next(iter(w.sweep_view.panels.values()))
     sweep_plot.add_curve("a train", [100.0, 200.0], [1.0, 2.0])  # as a sweep's results draw
     _zoom(sweep_plot)
+    results_plot = w.results_view.panel("lambda")
+    _zoom(results_plot)  # no results: an empty plot, zoomed
 
     assert w.new_project()
     assert w.status_text.text() == "" and w.status_text.toolTip() == ""
@@ -70,6 +72,7 @@ def test_new_and_open_leave_nothing_of_the_last_example(window):  # noqa: F811 -
     assert _shows_nothing(irregularity.plot)
     assert w.sweep_view.status.text() == "" and w.sweep_view.bar.value() == w.sweep_view.bar.minimum() - 1
     assert _shows_nothing(sweep_plot)
+    assert _shows_nothing(results_plot)
     assert w.sheets["members"].selected_rows() == []
 
     assert w.open_example("ss-beam-sprung-mass")
