@@ -335,7 +335,7 @@ class ModelView(QWidget):
                      self.supports_item, self.wheels_item, self.selected_joints_item):
             self.plot.addItem(item)
         self.track_arrows: dict = {}
-        self.legend = pg.LegendItem(offset=(10, 10), brush=pg.mkBrush(255, 255, 255, 210), labelTextColor="k")
+        self.legend = pg.LegendItem(offset=(-10, 10), brush=pg.mkBrush(255, 255, 255, 210), labelTextColor="k")
         self.legend.setParentItem(self.view_box)
         self._support_samples = {kind: _scatter(symbol, SUPPORT_PIXELS, brush, 0, pen=_SUPPORT_PEN)
                                  for kind, (_text, symbol, brush) in SUPPORT_KINDS.items()}
@@ -395,8 +395,9 @@ class ModelView(QWidget):
 
     def fit(self) -> None:
         """Frame the bridge: its joints (members, links and springs end at them), with a margin
-        (:data:`FIT_PADDING`); not the trains' wheels (a train waits on the approach) nor a deflected
-        shape. No joints drawn: :data:`EMPTY_RANGE`."""
+        (:data:`FIT_PADDING`) and room under the lowest for its support's symbol; not the trains'
+        wheels (a train waits on the approach) nor a deflected shape. No joints drawn:
+        :data:`EMPTY_RANGE`."""
         x_range, y_range = EMPTY_RANGE
         if len(self._xy):
             lo, hi = self._xy.min(axis=0), self._xy.max(axis=0)
@@ -404,6 +405,9 @@ class ModelView(QWidget):
             (x0, y0), (x1, y1) = middle - half, middle + half
             x_range, y_range = (x0, x1), (y0, y1)
         self.view_box.setRange(xRange=x_range, yRange=y_range, padding=FIT_PADDING)
+        below = SUPPORT_PIXELS * abs(self.view_box.viewPixelSize()[1]) if len(self.model_geometry.supports) else 0.0
+        if 0.0 < below < y_range[1] - y_range[0]:  # (a view not laid out yet has no pixel size to go by)
+            self.view_box.setRange(xRange=x_range, yRange=(y_range[0] - below, y_range[1]), padding=FIT_PADDING)
 
     @staticmethod
     def _segments(item: pg.PlotCurveItem, xy: np.ndarray, ends: np.ndarray) -> None:
