@@ -484,11 +484,11 @@ class RunController(WorkerController):
             self.staleChanged.emit(stale)
 
     def _document_replaced(self) -> None:
-        """Another document: stop a run of the old one and forget its results."""
+        """Another document: stop a run of the old one and forget its results (the results view
+        starts afresh, also when there were none: a zoomed empty plot)."""
         if self.is_running:
             self.cancel()
-        if self.current_results is not None:
-            self._set_results(None)
+        self._set_results(None)
 
     def _save_beside_project(self) -> None:
         """The project was saved under a (new) name: write the current results beside it too, if they
@@ -532,7 +532,7 @@ def clock(seconds: float) -> str:
 
 class RunStatus(QWidget):
     """Status-bar widget: progress bar, elapsed / remaining time and Cancel while a run goes; the
-    outcome of the last run afterwards."""
+    outcome of the last run afterwards, until another document is shown (New, Open)."""
 
     def __init__(self, run: RunController, parent=None):
         super().__init__(parent)
@@ -555,6 +555,12 @@ class RunStatus(QWidget):
         run.finished.connect(lambda rf: self._ended(f"finished ({rf.n_steps} steps)"))
         run.failed.connect(lambda _: self._ended("failed: see the log"))
         run.cancelled.connect(lambda: self._ended("cancelled"))
+        run.controller.replaced.connect(self._document_replaced)
+
+    def _document_replaced(self) -> None:
+        """Another document: the last run's outcome is not its (a run going is being cancelled: that says so)."""
+        if not self.run.is_running:
+            self.label.setText("")
 
     def _running(self, on: bool) -> None:
         self.bar.setVisible(on)
