@@ -63,8 +63,7 @@ def run_gui(project: Path | None = None, screenshot: str | None = None, run: boo
             window.centre.setCurrentWidget(window.results_view)
         app.processEvents()
         window.screenshot(screenshot)
-        window.controller.undo_stack.setClean()  # nothing to ask on this exit
-        window.close()
+        window.close_discarding()  # a scripted session: nothing to ask on this exit
         window.deleteLater()
         app.processEvents()
         print(f"wrote {screenshot}")

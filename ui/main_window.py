@@ -153,6 +153,7 @@ class MainWindow(QMainWindow):
         self.run_status = RunStatus(self.run)
         self.statusBar().addPermanentWidget(self.run_status)
         self._help: dict[str, MarkdownDialog] = {}
+        self._discarding = False  # close_discarding: close without asking
         self._build_menus()
 
         self.autosaver = Autosaver(c, self.recovery_dir, autosave_ms, self)
@@ -476,8 +477,14 @@ class MainWindow(QMainWindow):
         self.model_view.show_wheels(wheels, self.results_view.point_trains())
 
     # ---- closing and screenshots ----------------------------------------------------------------
+    def close_discarding(self) -> bool:
+        """Close without asking about unsaved changes or results (a scripted session: the
+        screenshot mode of ``vtsi gui``)."""
+        self._discarding = True
+        return self.close()
+
     def closeEvent(self, event):  # noqa: N802 - Qt
-        if not self._may_discard():
+        if not self._discarding and not self._may_discard():
             event.ignore()
             return
         self.run.shutdown()

@@ -52,8 +52,7 @@ def window(qtbot, settings, tmp_path):
 
     yield make
     for w in made:
-        w.controller.undo_stack.setClean()
-        w.close()
+        w.close_discarding()
 
 
 @pytest.mark.parametrize("name", list_examples())
