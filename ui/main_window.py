@@ -479,8 +479,10 @@ class MainWindow(QMainWindow):
     # ---- closing and screenshots ----------------------------------------------------------------
     def close_discarding(self) -> bool:
         """Close without asking about unsaved changes or results (a scripted session: the
-        screenshot mode of ``vtsi gui``)."""
+        screenshot mode of ``vtsi gui``): the document is marked clean first, so nothing connected
+        to its undo stack fires on a window already gone."""
         self._discarding = True
+        self.controller.undo_stack.setClean()
         return self.close()
 
     def closeEvent(self, event):  # noqa: N802 - Qt

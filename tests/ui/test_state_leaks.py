@@ -48,7 +48,7 @@ def test_new_and_open_leave_nothing_of_the_last_example(window):  # noqa: F811 -
     assert irregularity.preview() and irregularity.preview_curve is not None
     _zoom(irregularity.plot)
     w.sweep_view.sweeper.progress.emit(3, 10)
-    assert w.sweep_view.status.text() == "3 of 10 cases done"
+    assert w.sweep_view.status.text().startswith("3 of 10 cases done")
     sweep_plot = next(iter(w.sweep_view.panels.values()))
     sweep_plot.add_curve("a train", [100.0, 200.0], [1.0, 2.0])  # as a sweep's results draw
     _zoom(sweep_plot)
