@@ -516,26 +516,34 @@ DAMPING = _spec("damping", "damping", {
     "zeta": req(non_negative(), solver="zeta"),
 }, (_rayleigh_order,), "Rayleigh damping: ratio zeta at the frequencies f1 < f2")
 MATERIAL = _spec("material", "material", {
-    "id": ID_FIELD, "E": req(positive("N/m²"), header="E", unit="N/m²", solver="E"),
+    "id": ID_FIELD, "E": req(positive("N/m²"), header="E", unit="N/m²", solver="E",
+                             tip="Young's modulus, N/m² (e.g. 3.6e10 for C50/60 concrete, 2.1e11 for steel)"),
     "G": opt(positive("N/m²"), header="G", unit="N/m²", default=Derived(f"E / {E_OVER_G:g}"), solver="G",
              tip="shear modulus"),
     "density": opt(non_negative("kg/m³"), header="Density", unit="kg/m³",
-                   default=solver_default(StructureBuilder.add_material, "rho"), solver="rho"),
+                   default=solver_default(StructureBuilder.add_material, "rho"), solver="rho",
+                   tip="mass density, kg/m³: the members' mass and, with self-weight on, their weight"),
 }, solver="add_material")
 SECTION = _spec("section", "section", {
     "id": ID_FIELD,
-    **{k: req(positive("m²" if k == "A" else "m⁴"), header=k, unit="m²" if k == "A" else "m⁴", solver=k)
-       for k in ("A", "Iy", "Iz", "J")},
+    **{k: req(positive("m²" if k == "A" else "m⁴"), header=k, unit="m²" if k == "A" else "m⁴", solver=k, tip=tip)
+       for k, tip in (("A", "cross-section area, m²"),
+                      ("Iy", "second moment of area about the member's local y axis, m⁴ (vertical bending of a "
+                             "deck member with the default orientation)"),
+                      ("Iz", "second moment of area about the member's local z axis, m⁴ (lateral bending)"),
+                      ("J", "torsion constant, m⁴ (Saint-Venant)"))},
     "Ip": opt(positive("m⁴"), header="Ip", unit="m⁴", default=Derived("Iy + Iz"), solver="Ip",
               tip="polar moment for the torsional inertia"),
 }, solver="add_section")
 JOINT = _spec("joint", "joint", {
-    "id": ID_FIELD, **{c: req(finite("m"), header=c, unit="m", solver=c) for c in "xyz"},
+    "id": ID_FIELD, **{c: req(finite("m"), header=c, unit="m", solver=c, tip=f"global {c} coordinate, m"
+                              + (" (up)" if c == "z" else "")) for c in "xyz"},
     "restraint": opt(RESTRAINT, header="Restraint", default="", solver="restraint",
                      tip="fixed components: letters from xyzXYZ (x, y, z translations; X, Y, Z rotations)"),
 }, solver="add_joint")
 MEMBER = _spec("member", "member", {
-    "id": ID_FIELD, "type": opt(one_of("beam", "truss"), header="Type", default="beam"),
+    "id": ID_FIELD, "type": opt(one_of("beam", "truss"), header="Type", default="beam",
+                                tip="beam: a 3D frame member (bending, torsion, axial); truss: axial force only"),
     "i": joint_ref("Joint i", solver="i"), "j": joint_ref("Joint j", solver=("j", "length")),
     "material": req(ref("materials", "material"), header="Material",
                     solver=("material", "E", "G", "rho")),
@@ -545,7 +553,8 @@ MEMBER = _spec("member", "member", {
                             default=solver_default(StructureBuilder.add_frame, "orientation"),
                             tip="a vector in the local x–z plane; default global Z (global X for vertical members)"),
     "mass": opt(one_of("consistent", "lumped"), header="Mass", solver="mass",
-                default=solver_default(StructureBuilder.add_frame, "mass")),
+                default=solver_default(StructureBuilder.add_frame, "mass"),
+                tip="the member's mass matrix: consistent (from its shape functions) or lumped at its ends"),
 }, (_distinct("i", "j"), _member_geometry), solver="add_frame")
 RIGID_LINK = _spec("rigid_link", "rigid link", {
     "id": ID_FIELD, "master": joint_ref("Master", solver="master"), "slave": joint_ref("Slave", solver=("slave", "dofs")),
@@ -554,27 +563,32 @@ SPRING = _spec("spring", "spring", {
     "id": ID_FIELD, "i": joint_ref("Joint i", solver="i"),
     "j": opt_null(ref("joints", "joint"), header="Joint j", solver=("j", "joints"), default=None,
                   absent="ground"),
-    "k": six(non_negative("N/m or N·m/rad"), SIX + " (N/m, N·m/rad)", "k", ("N/m", "N·m/rad"), solver="k6"),
+    "k": six(non_negative("N/m or N·m/rad"), SIX + " (N/m, N·m/rad)", "k", ("N/m", "N·m/rad"), solver="k6",
+             tip="stiffness along / about the global axes: N/m for x, y, z, N·m/rad for rx, ry, rz"),
 }, (_distinct("i", "j"),), solver="add_spring")
 DASHPOT = _spec("dashpot", "dashpot", {
     "id": ID_FIELD, "i": joint_ref("Joint i", solver="i"),
     "j": opt_null(ref("joints", "joint"), header="Joint j", solver=("j", "joints"), default=None,
                   absent="ground"),
     "c": six(non_negative("N·s/m or N·m·s/rad"), SIX + " (N·s/m, N·m·s/rad)", "c", ("N·s/m", "N·m·s/rad"),
-             solver="c6"),
+             solver="c6", tip="viscous damping along / about the global axes: N·s/m for x, y, z, N·m·s/rad for "
+                              "rx, ry, rz"),
 }, (_distinct("i", "j"),), solver="add_dashpot")
 MASS = _spec("mass", "mass", {
-    "id": ID_FIELD, "joint": joint_ref(solver="joint"), "m": req(non_negative("kg"), header="m", unit="kg", solver="m"),
-    **{k: opt(non_negative("kg·m²"), header=k, unit="kg·m²", solver=k,
+    "id": ID_FIELD, "joint": joint_ref(solver="joint"), "m": req(non_negative("kg"), header="m", unit="kg", solver="m",
+                                                               tip="lumped mass at the joint, kg"),
+    **{k: opt(non_negative("kg·m²"), header=k, unit="kg·m²", solver=k, tip=f"rotary inertia about global {k[1]}, kg·m²",
               default=solver_default(StructureBuilder.add_mass, k)) for k in ("Ixx", "Iyy", "Izz")},
 }, solver="add_mass")
 JOINT_LOAD = _spec("joint_load", "joint load", {
     "id": ID_FIELD, "joint": joint_ref(solver="joint"),
-    "F": six(finite(), FORCE_OR_MOMENT, "F", ("N", "N·m"), solver="F6"),
+    "F": six(finite(), FORCE_OR_MOMENT, "F", ("N", "N·m"), solver="F6",
+             tip="static load in global axes: forces N (x, y, z; z up: a weight is negative), moments N·m"),
 }, solver="add_joint_load")
 MEMBER_LOAD = _spec("member_load", "member load", {
     "id": ID_FIELD, "member": req(ref("members", "member"), header="Member", solver="member"),
-    "w": req(finite("N/m"), header="w", unit="N/m", solver="w"),
+    "w": req(finite("N/m"), header="w", unit="N/m", solver="w",
+             tip="uniform load per length, N/m, along the direction (gravity: downward, positive)"),
     "direction": opt(GRAVITY_OR_DIRECTION, header="Direction", column=False, solver="direction",
                      default=solver_default(StructureBuilder.add_member_load, "direction")),
     "mass": opt(BOOLEAN, header="As mass", solver="mass", default=solver_default(StructureBuilder.add_member_load, "mass"),
@@ -583,17 +597,22 @@ MEMBER_LOAD = _spec("member_load", "member load", {
 TRACK = _spec("track", "track", {
     "id": ID_FIELD, "members": req(ids_of("members", "member", min_length=1), header="Members", solver="elements",
                                    tip="member ids in order along the track"),
-    "approach": opt(non_negative("m"), header="Approach", unit="m", solver="approach", default=solver_default(Track, "approach")),
-    "exit": opt(non_negative("m"), header="Exit", unit="m", solver="exit", default=solver_default(Track, "exit")),
+    "approach": opt(non_negative("m"), header="Approach", unit="m", solver="approach", default=solver_default(Track, "approach"),
+                    tip="rigid ground drawn before the track's first joint, m"),
+    "exit": opt(non_negative("m"), header="Exit", unit="m", solver="exit", default=solver_default(Track, "exit"),
+                tip="rigid ground drawn after the track's last joint, m"),
 })
 IRREGULARITY_POINTS = _spec("irregularity_points", "irregularity", {
-    "id": ID_FIELD, "kind": req(one_of("points"), header="Kind"),
+    "id": ID_FIELD, "kind": req(one_of("points"), header="Kind",
+                                tip="points: a measured or hand-made profile; psd: a sample of a spectrum"),
     "points": req(POINTS, header="Points", unit="m", column=False, solver=("points", "s", "r")),
     "interpolation": opt(one_of(*IRREGULARITY_INTERPOLATIONS), header="Interpolation", solver="interpolation",
-                         default=solver_default(Irregularity.from_points, "interpolation")),
+                         default=solver_default(Irregularity.from_points, "interpolation"),
+                         tip="cubic: a C² spline through the points; linear: straight between them"),
 }, (_enough_points,))
 IRREGULARITY_PSD = _spec("irregularity_psd", "irregularity", {
-    "id": ID_FIELD, "kind": req(one_of("psd"), header="Kind"),
+    "id": ID_FIELD, "kind": req(one_of("psd"), header="Kind",
+                                tip="points: a measured or hand-made profile; psd: a sample of a spectrum"),
     "family": req(one_of(*LEVELS), header="Family", column=False, solver="family"),
     "level": req(Check(f"{LEVELS['FRA'].accepted} (FRA) or {LEVELS['German'].accepted} (German)",
                        json={"anyOf": [LEVELS["FRA"].schema(), LEVELS["German"].schema()]}),
@@ -620,7 +639,8 @@ SPEED_PROFILE = _spec("speed_profile", "speed profile", {
                       "that point's"),
 }, (_profile_points,), "a train's speed v (m/s) tabulated in time (s) or in track position (m)")
 VEHICLE_TEMPLATE = _spec("vehicle_template", "vehicle", {
-    "id": ID_FIELD, "template": req(one_of(*TEMPLATES), header="Template"),
+    "id": ID_FIELD, "template": req(one_of(*TEMPLATES), header="Template",
+                                    tip="the vehicle model its parameters fill (edited in the Vehicles tab)"),
     "parameters": opt(Check(OBJECT.accepted, OBJECT.test, {
         "type": "object", "additionalProperties": {"anyOf": [
             {"type": "number"}, {"type": "null"}, {"type": "array", "items": {"type": "number"}, "minItems": 1}]}}),
@@ -829,7 +849,8 @@ ANALYSIS = _spec("analysis", "analysis", {
     **RUN_PROFILE,
     "dt": req(positive("s"), header="Δt", unit="s", solver="dt", tip="time step"),
     "duration": opt_null(positive("s"), header="Duration", unit="s", solver="duration",
-                         default=solver_default(_A, "duration"), absent="until every train has left or stopped, plus the tail"),
+                         default=solver_default(_A, "duration"), absent="until every train has left or stopped, plus the tail",
+                         tip="simulated time, s"),
     "tail": opt(non_negative("s"), header="Tail", unit="s", column=False, solver="tail",
                 default=solver_default(_A, "tail"), tip="free vibration after the train has left"),
     **RUN_TIMING,

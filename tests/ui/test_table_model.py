@@ -306,3 +306,15 @@ def test_a_restraint_is_edited_with_one_check_box_per_component(qtbot, controlle
     pinned = next(r for r, row in enumerate(c.project.table("joints")) if row.get("restraint") == "xyzX")
     delegate.setEditorData(editor, model.index(pinned, column))
     assert [b.isChecked() for b in editor.boxes.values()] == [True, True, True, True, False, False]
+
+
+def test_every_spreadsheet_column_has_a_tooltip_naming_its_meaning():
+    """Issue 13 item 2 (every column header has a tooltip with meaning and unit): every column the
+    catalogue generates has a tip, shown as the header's tooltip; a column with a unit names it in
+    the header ("E [N/m²]")."""
+    from ui.columns import COLUMNS
+
+    missing = [(table, c.header) for table, cols in COLUMNS.items() for c in cols if not c.tip]
+    assert missing == []
+    e = next(c for c in COLUMNS["materials"] if c.key == "E")
+    assert e.title == "E [N/m²]" and "Young's modulus" in e.tip
