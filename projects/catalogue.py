@@ -693,7 +693,8 @@ CAR = _spec("car", "car", {
 TRAIN = _spec("train", "train", {
     "id": ID_FIELD,
     "cars": req(ListOf("a list of cars {vehicle, gap} (at least one)", min_length=1, noun="car",
-                       item=Object("an object {vehicle, gap}", spec=CAR)), column=False, solver=("cars", "positions")),
+                       item=Object("an object {vehicle, gap}", spec=CAR)), column=False, solver=("cars", "positions"),
+                tip="the cars front to back, each a vehicle and the gap (m) to the car ahead"),
 })
 SPEED_RANGE = _spec("speed_range", "speed range", {
     "from": req(positive("km/h"), unit="km/h"), "to": req(positive("km/h"), unit="km/h", tip="inclusive; to ≥ from"),
@@ -763,7 +764,8 @@ SWEEP_VARIANTS = ListOf(f"a list of variants {{{', '.join(VARIANT.fields)}}} (at
                         "each id once", noun="variant", item=Object("an object {id, mass, stiffness}", spec=VARIANT),
                         json={"maxItems": MAX_SWEEP_VARIANTS})
 SWEEP = _spec("sweep", "sweep", {
-    "speeds": req(_Speeds("a list of speeds > 0 m/s (at least one), or an object {from, to, step} km/h")),
+    "speeds": req(_Speeds("a list of speeds > 0 m/s (at least one), or an object {from, to, step} km/h"),
+                  tip="the speeds swept: a list in m/s, or {from, to, step} in km/h, inclusive"),
     "trains": opt(SWEEP_TRAINS, tip=f"train ids, or library trains '{LIBRARY_TRAINS[0]}' … '{LIBRARY_TRAINS[-1]}'; "
                                     "default: the analysis's train"),
     "damping": opt(one_of(*SWEEP_DAMPINGS), header="Damping", default=SWEEP_DAMPINGS[0],
@@ -817,8 +819,9 @@ RUN_TIMING = {
                                "forward, its last backward); not with start"),
 }
 OTHER_TRAIN = _spec("other_train", "other train", {
-    "train": req(ref("trains", "train"), header="Train", solver="train"),
-    "track": req(ref("tracks", "track"), header="Track", solver="track"),
+    "train": req(ref("trains", "train"), header="Train", solver="train", tip="the train that runs (a row of trains)"),
+    "track": req(ref("tracks", "track"), header="Track", solver="track",
+                 tip="the track it runs on (a row of tracks: members in order)"),
     "speed": req(non_negative("m/s"), header="Speed", unit="m/s", solver="speed",
                  tip="the initial speed with an acceleration"),
     **RUN_PROFILE, **RUN_TIMING,
@@ -830,7 +833,8 @@ OTHER_TRAINS = ListOf(f"a list of other trains {{{', '.join(OTHER_TRAIN.fields)}
                       noun="other train", item=Object("an object {train, track, speed, …}", spec=OTHER_TRAIN),
                       test=lambda value: len(value) <= MAX_OTHER_TRAINS, json={"maxItems": MAX_OTHER_TRAINS})
 BRIDGE = _spec("bridge", "bridge", {
-    "representation": req(one_of("full", "modal"), header="Bridge", solver="representation"),
+    "representation": req(one_of("full", "modal"), header="Bridge", solver="representation",
+                          tip="full: every DOF of the finite-element model; modal: its lowest modes (n_modes, f_max)"),
     "n_modes": opt_null(integer(1), header="Modes", solver="n_modes", tip="modes kept (lowest first)",
                         absent="all up to f max"),
     "f_max": opt_null(positive("Hz"), header="f max", unit="Hz", solver="f_max", tip="every mode up to f max",
@@ -842,8 +846,9 @@ BRIDGE = _spec("bridge", "bridge", {
 }, (_modal_size,))
 ANALYSIS = _spec("analysis", "analysis", {
     "id": ID_FIELD,
-    "train": req(ref("trains", "train"), header="Train", solver="train"),
-    "track": req(ref("tracks", "track"), header="Track", solver="track"),
+    "train": req(ref("trains", "train"), header="Train", solver="train", tip="the train that runs (a row of trains)"),
+    "track": req(ref("tracks", "track"), header="Track", solver="track",
+                 tip="the track it runs on (a row of tracks: members in order)"),
     "speed": req(non_negative("m/s"), header="Speed", unit="m/s", solver="speed",
                  tip="the initial speed with an acceleration; 0 only with a duration"),
     **RUN_PROFILE,
@@ -855,14 +860,18 @@ ANALYSIS = _spec("analysis", "analysis", {
                 default=solver_default(_A, "tail"), tip="free vibration after the train has left"),
     **RUN_TIMING,
     "irregularity": opt_null(ref("irregularities", "irregularity"), header="Irregularity", solver="irregularity",
-                             default=solver_default(_A, "irregularity"), absent="none"),
+                             default=solver_default(_A, "irregularity"), absent="none",
+                             tip="the rail's vertical irregularity ρ(s) along the track (a row of irregularities)"),
     "interpolation": opt(one_of(*INTERPOLATIONS), header="Interpolation", column=False, solver="interpolation",
                          default=solver_default(_A, "interpolation"),
                          tip="bspline: C² (default); hermite: C¹, for comparison"),
     "knots_per_element": opt(integer(1), header="Knots per element", column=False, solver="knots_per_element",
-                             default=solver_default(_A, "knots_per_element")),
+                             default=solver_default(_A, "knots_per_element"),
+                             tip="B-spline knots of the wheel–track coupling per track member"),
     "track_profile": opt(one_of(*TRACK_PROFILES), header="Dead load", column=False, solver="track_profile",
-                         default=solver_default(_A, "track_profile")),
+                         default=solver_default(_A, "track_profile"),
+                         tip="level: the rail is level under dead load (a cambered, adjusted track); follows: it "
+                             "follows the dead-load deflection"),
     "scheme": opt(one_of(*SCHEMES), header="Scheme", column=False, solver="scheme",
                   default=solver_default(_A, "scheme"),
                   tip="generalized-alpha: damps the 2Δt ringing of λ (default); energy-conserving: the paper's "

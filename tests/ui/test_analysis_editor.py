@@ -216,3 +216,17 @@ def test_the_bridge_zeta_is_a_form_field_of_the_modal_representation(paper):
     editor.choices["representation"].choose("full")                 # drops every modal-only entry
     assert row(controller)["bridge"] == {"representation": "full"}
     assert controller.problems_of("analyses", AID) == {}
+
+
+def test_every_field_of_the_analysis_form_has_a_tooltip(paper):
+    """Issue 13 item 2 (every form field has a tooltip with meaning and unit): each field of the
+    catalogue's analysis, other-train, sweep, assessment, speed-profile and train specs has a tip
+    (the nested bridge and sweep objects have their own fields' tips), and the form's widgets
+    show them."""
+    from projects.catalogue import ANALYSIS, ASSESSMENT, OTHER_TRAIN, SPEED_PROFILE, SWEEP, TRAIN
+
+    for spec in (ANALYSIS, OTHER_TRAIN, SWEEP, ASSESSMENT, SPEED_PROFILE, TRAIN):
+        assert [k for k, f in spec.fields.items() if not f.tip and k not in ("bridge", "sweep")] == [], spec
+    _, editor = paper
+    shown = {k: w.toolTip() for k, w in editor.edits.items()} | {k: w.toolTip() for k, w in editor.choices.items()}
+    assert shown["dt"] == ANALYSIS.fields["dt"].tip and all(shown.values())
