@@ -7,7 +7,7 @@ spreadsheets of every table at the bottom (``spreadsheetsDock``) beside the run
 log (``logDock``); the centre holds the model view, the editors (vehicles,
 trains, irregularities, speed profiles, analyses), the speed sweeps and the results as tabs.
 
-Files: New, Open, Open example, Open recent, Save, Save As; the title shows
+Files: New, New bridge (:mod:`ui.bridge_wizard`, also Model → Generate bridge), Open, Open example, Open recent, Save, Save As; the title shows
 the file and ``[*]`` when the undo stack is not at its clean (saved) state;
 closing asks before losing changes. The document is autosaved to a recovery
 file (:mod:`ui.autosave`) and offered back when the project is opened after a
@@ -31,6 +31,7 @@ from projects.fileio import load_project
 
 from .analysis_editor import AnalysisEditor
 from .autosave import DEFAULT_INTERVAL_MS, Autosaver, find_recovery
+from .bridge_wizard import BridgeWizard
 from .columns import TITLES, adapter_for
 from .document import DocumentController
 from .help_dialogs import DOCUMENTS, MarkdownDialog, about_text, document_text, shortcuts_text, window_actions
@@ -193,6 +194,7 @@ class MainWindow(QMainWindow):
         file = bar.addMenu("&File")
         self.actions = {
             "new": self._action(file, "&New", self.new_project, QKeySequence.New),
+            "new_bridge": self._action(file, "New &bridge…", self.new_bridge, tip="generate a continuous girder"),
             "open": self._action(file, "&Open…", self.open_dialog, QKeySequence.Open),
         }
         examples = file.addMenu("Open &example")
@@ -231,6 +233,8 @@ class MainWindow(QMainWindow):
         model = bar.addMenu("&Model")
         self._action(model, "&Draw track (pick members)", lambda: self.model_view.set_draw_track(True))
         self._action(model, "Track from &selection", self.model_view.track_from_selection)
+        model.addSeparator()
+        self._action(model, "&Generate bridge…", self.new_bridge, tip="replace the project by a generated girder")
 
         analysis = bar.addMenu("&Analysis")
         self.actions["run"] = self._action(analysis, "&Run", self.run_analysis, "F5", "run the current analysis")
@@ -369,11 +373,27 @@ class MainWindow(QMainWindow):
         return True
 
     def new_project(self) -> bool:
+        return self._start(Project.new())
+
+    def _start(self, project: Project) -> bool:
+        """Replace the document by a new, untitled ``project`` (New, New bridge) if it may be discarded."""
         if not self._may_discard():
             return False
         self.autosaver.discard()
-        self.controller.replace(Project.new())
+        self.controller.replace(project)
         return True
+
+    def new_bridge(self) -> bool:
+        """File → New bridge…: the generator's dialog; OK replaces the document (asking first)."""
+        dialog = BridgeWizard(self)
+        try:
+            return dialog.exec() == BridgeWizard.Accepted and self.create_bridge(dialog.document())
+        finally:
+            dialog.deleteLater()
+
+    def create_bridge(self, data: dict | None) -> bool:
+        """Replace the document by a generated project (``BridgeWizard.document()``; None: nothing)."""
+        return data is not None and self._start(Project(data))
 
     def open_dialog(self) -> bool:
         if not self._may_discard():

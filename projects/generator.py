@@ -1,0 +1,208 @@
+"""New-bridge generator: a continuous girder of several spans as a complete, runnable project (Qt-free).
+
+:func:`viaduct` returns a project document (docs/project-format.md, schema v3) of a straight
+continuous beam along x: deck joints D0…Dn, members G1…Gn (each span divided into a whole number
+of members close to ``element``), supports at the span ends, the superimposed dead load as member
+loads that are also moving mass, Rayleigh damping, one or two tracks and an analysis of a train
+on track 1. The GUI's bridge dialog (``ui.bridge_wizard``) and scripts call it. The defaults and
+their sources are the module constants below; the bundled examples (projects/examples/
+make_examples.py) are built the same way.
+"""
+from __future__ import annotations
+
+import math
+
+from solver.constants import G_ACCEL
+
+from . import section_library
+from .document import empty_document
+from .examples.models import ballasted_track_sdl
+from .vehicle_library import library_row
+
+#: 3 × 20 m (the issue's example viaduct).
+SPANS = (20.0, 20.0, 20.0)
+#: Target member length (m); 1–2 m members resolve the first modes of 20–40 m spans.
+ELEMENT = 2.0
+#: Default girder: a single-cell box 5.0 m wide, 2.0 m deep (span/depth 10), 0.40 m webs, 0.30 m
+#: flanges — a plausible single-track deck, not taken from a standard (to verify for a design).
+BOX = dict(b=5.0, h=2.0, t_w=0.40, t_top=0.30, t_bottom=0.30)
+MATERIAL = "C50/60"
+#: Track centres ± 2.25 m apart from the deck axis: 4.5 m track spacing, as the double-track example.
+ECCENTRICITY = 2.25
+#: ζ = 1 %: EN 1991-2 Table 6.6, prestressed concrete, span ≥ 20 m (to verify; as the examples).
+ZETA = 0.01
+#: The highest frequency of interest (Hz), the analyses' f_interest default, the Rayleigh f2 and the Δt basis.
+F_INTEREST = 30.0
+#: Steps per period at F_INTEREST (Δt = 1/(8·30 Hz) ≈ 4 ms, as the viaduct example).
+STEPS_PER_PERIOD = 8
+#: 200 km/h.
+SPEED = 200.0 / 3.6
+#: The library train: ICE 3 coaches (projects.vehicle_library), two coupled, as the examples.
+TRAIN = "ICE 3 coach"
+CARS = 2
+#: At most this many deck members (a limit of the generator: a mistyped span should not make millions).
+MAX_MEMBERS = 5000
+#: Restraints (docs/project-format.md): pinned + torsion at the first support, rollers + torsion elsewhere.
+PINNED, ROLLER = "xyzX", "yzX"
+#: The rails' dummy members (massless, as the double-track example): they carry the wheels, not the deck.
+DUMMY = {"A": 1e-4, "Iy": 1e-6, "Iz": 1e-6, "J": 1e-6}
+
+
+def default_line_mass(tracks: int = 1) -> float:
+    """Superimposed dead load (kg/m) of a ballasted deck, projects.examples.models.ballasted_track_sdl:
+    its double-track deck (9.5 m of ballast) for two tracks, 4.5 m of ballast for one (to verify);
+    rounded to whole kg/m."""
+    sdl = ballasted_track_sdl() if tracks == 2 else ballasted_track_sdl(tracks=1, width=4.5)
+    return float(round(sdl["mass"]))
+
+
+def divisions(spans, element: float) -> list[int]:
+    """Members per span: the whole number nearest span/element, at least 1."""
+    if not spans or any(not (isinstance(L, (int, float)) and math.isfinite(L) and L > 0) for L in spans):
+        raise ValueError(f"spans must be numbers > 0 m, not {spans!r}")
+    if not (isinstance(element, (int, float)) and math.isfinite(element) and element > 0):
+        raise ValueError(f"the member length must be a number > 0 m, not {element!r}")
+    counts = [max(1, round(L / element)) for L in spans]
+    if sum(counts) > MAX_MEMBERS:
+        raise ValueError(f"{sum(counts)} members: at most {MAX_MEMBERS}; a longer member length makes fewer")
+    return counts
+
+
+def first_frequency(span: float, EI: float, mu: float) -> float:
+    """(π/L)²√(EI/μ)/2π (Hz): a simply supported span's first bending frequency (for equal continuous
+    spans also the continuous beam's first)."""
+    return (math.pi / span) ** 2 * math.sqrt(EI / mu) / (2 * math.pi)
+
+
+def viaduct(spans=SPANS, element: float = ELEMENT, section: dict | None = None, material: dict | str = MATERIAL,
+            line_mass: float | None = None, tracks: int = 1, eccentricity: float = ECCENTRICITY,
+            zeta: float = ZETA, train: str | None = TRAIN, speed: float = SPEED, cars: int = CARS,
+            name: str = "") -> dict:
+    """A project document of a continuous girder over ``spans`` (m).
+
+    section : a sections row without id (A, Iy, Iz, J m², m⁴; default :data:`BOX` by
+        section_library.box); material : a name of section_library.MATERIALS or a row (E, G, density);
+    line_mass : superimposed kg/m (None: :func:`default_line_mass`); tracks : 1 (on the girder's
+        axis) or 2 (rails at y = ∓eccentricity on rigid links to the deck joints, track 1 at −e);
+    zeta : Rayleigh damping ratio at the first bending frequency and :data:`F_INTEREST`;
+    train : a vehicle_library name or None (no train, no analysis); cars : how many of it, coupled;
+    speed : m/s.
+
+    Both supports and the rails are at the girder's axis (z = 0): the rail height above the
+    centroid, which the bundled viaduct examples add, is left out. The default girder's first
+    bending frequency, 8.3 Hz for 20 m spans, lies inside the EN 1991-2 Fig. 6.10 band
+    (23.58·L^−0.592 = 4.0 Hz to 94.76·L^−0.748 = 10.1 Hz at L = 20 m, to verify).
+    """
+    if tracks not in (1, 2):
+        raise ValueError(f"tracks must be 1 or 2, not {tracks!r}")
+    if tracks == 2 and not eccentricity > 0:
+        raise ValueError(f"the eccentricity of two tracks must be > 0 m, not {eccentricity!r}")
+    if not (line_mass is None or line_mass >= 0) or not zeta >= 0 or not speed > 0:
+        raise ValueError("the line mass and ζ must be ≥ 0, the speed > 0")
+    if not (isinstance(cars, int) and cars >= 1):
+        raise ValueError(f"cars must be a whole number ≥ 1, not {cars!r}")
+    counts = divisions(spans, element)
+    sec = dict(section if section is not None else section_library.box(**BOX))
+    mat = dict(section_library.MATERIALS[material] if isinstance(material, str) else material)
+    mat_id = material if isinstance(material, str) else "girder material"
+    line_mass = default_line_mass(tracks) if line_mass is None else float(line_mass)
+    doc = empty_document(name or " + ".join(f"{L:g}" for L in spans) + " m continuous girder")
+
+    xs, supports = [0.0], {0}
+    for L, n in zip(spans, counts):
+        start = xs[-1]
+        xs += [start + L * k / n for k in range(1, n + 1)]
+        supports.add(len(xs) - 1)
+    doc["joints"] = [dict({"id": f"D{k}", "x": x, "y": 0.0, "z": 0.0},
+                          **({"restraint": PINNED if k == 0 else ROLLER} if k in supports else {}))
+                     for k, x in enumerate(xs)]
+    doc["materials"] = [{"id": mat_id, **mat}]
+    doc["sections"] = [{"id": "girder", **sec}]
+    deck = [{"id": f"G{k}", "i": f"D{k - 1}", "j": f"D{k}", "material": mat_id, "section": "girder"}
+            for k in range(1, len(xs))]
+    doc["members"] = list(deck)
+    doc["member_loads"] = [{"id": f"SDL{k}", "member": m["id"], "w": line_mass * G_ACCEL, "mass": True}
+                           for k, m in enumerate(deck, start=1)] if line_mass > 0 else []
+    if tracks == 1:
+        doc["tracks"] = [{"id": "track 1", "members": [m["id"] for m in deck]}]
+    else:
+        doc["materials"].append({"id": "dummy", "E": mat["E"], "G": mat["G"], "density": 0.0})
+        doc["sections"].append({"id": "dummy", **DUMMY})
+        for t, y in ((1, -eccentricity), (2, eccentricity)):
+            doc["joints"] += [{"id": f"R{t}.{k}", "x": x, "y": y, "z": 0.0} for k, x in enumerate(xs)]
+            doc["rigid_links"] += [{"id": f"L{t}.{k}", "master": f"D{k}", "slave": f"R{t}.{k}"}
+                                   for k in range(len(xs))]
+            rails = [{"id": f"T{t}.{k}", "i": f"R{t}.{k - 1}", "j": f"R{t}.{k}", "material": "dummy",
+                      "section": "dummy"} for k in range(1, len(xs))]
+            doc["members"] += rails
+            doc["tracks"].append({"id": f"track {t}", "members": [m["id"] for m in rails]})
+
+    mu = section_library.mass_per_length(sec, mat) + line_mass
+    f1 = first_frequency(max(spans), mat["E"] * sec["Iy"], mu)
+    doc["damping"] = {"f1": f1, "f2": max(F_INTEREST, 2 * f1), "zeta": zeta} if zeta > 0 else None
+    if train is not None:
+        vehicle = library_row(train)
+        doc["vehicles"] = [vehicle]
+        doc["trains"] = [{"id": "train", "cars": [{"vehicle": vehicle["id"]} for _ in range(cars)]}]
+        first = 0
+        mid_joints, mid_members = [], []
+        for n in counts:  # the joint and member at (or just past) each span's middle
+            mid_joints.append(f"D{first + (n + 1) // 2}")
+            mid_members.append(f"G{first + n // 2 + 1}")
+            first += n
+        doc["analyses"] = [{"id": f"{speed * 3.6:.0f} km/h", "train": "train", "track": "track 1", "speed": speed,
+                            "dt": 1.0 / (STEPS_PER_PERIOD * F_INTEREST), "output_joints": mid_joints,
+                            "output_members": mid_members}]
+    doc["description"] = summary(doc)
+    return doc
+
+
+def summary(doc: dict) -> str:
+    """One line: spans, members, joints, mass per length of the deck (kg/m)."""
+    deck = [m for m in doc["members"] if m["section"] == "girder"]
+    sec, mat = doc["sections"][0], doc["materials"][0]
+    sdl = doc["member_loads"][0]["w"] / G_ACCEL if doc["member_loads"] else 0.0
+    mu = section_library.mass_per_length(sec, mat)
+    return (f"Generated continuous girder: {len(deck)} deck members, {len(doc['joints'])} joints, "
+            f"{len(doc['tracks'])} track(s); mass per length {mu:,.0f} kg/m girder + {sdl:,.0f} kg/m "
+            f"superimposed = {mu + sdl:,.0f} kg/m.")
+
+
+#: Section kinds of :func:`from_values`: the library's shapes and typed properties.
+SECTION_KINDS = ("box", "rectangle", "typed")
+#: The material :func:`from_values` builds from typed E, ν and unit weight.
+TYPED = "typed"
+
+
+def default_values() -> dict:
+    """The inputs of the bridge dialog (SI: m, m², m⁴, N/m², N/m³, kg/m, m/s; ζ a fraction), at
+    the defaults above; :func:`from_values` turns them into a project."""
+    typed = section_library.box(**BOX)
+    concrete = section_library.MATERIALS[MATERIAL]
+    return {"spans": list(SPANS), "element": ELEMENT, "section": "box", **BOX,
+            **{k: typed[k] for k in ("A", "Iy", "Iz", "J")},
+            "material": MATERIAL, "E": concrete["E"], "nu": section_library.NU_CONCRETE,
+            "weight": section_library.WEIGHT_CONCRETE, "line_mass": default_line_mass(1), "tracks": 1,
+            "eccentricity": ECCENTRICITY, "zeta": ZETA, "train": TRAIN, "speed": SPEED, "cars": CARS}
+
+
+def from_values(values: dict) -> dict:
+    """The project of the dialog's inputs (the keys of :func:`default_values`); ValueError naming
+    the input that makes no girder."""
+    v = {**default_values(), **values}
+    kind = v["section"]
+    if kind == "box":
+        section = section_library.box(v["b"], v["h"], v["t_w"], v["t_top"], v["t_bottom"])
+    elif kind == "rectangle":
+        section = section_library.rectangle(v["b"], v["h"])
+    elif kind == "typed":
+        section = {k: float(v[k]) for k in ("A", "Iy", "Iz", "J")}
+        if min(section.values()) <= 0:
+            raise ValueError("A, Iy, Iz and J must be > 0")
+    else:
+        raise ValueError(f"section must be one of {', '.join(SECTION_KINDS)}, not {kind!r}")
+    material = section_library.material(v["E"], v["nu"], v["weight"]) if v["material"] == TYPED else v["material"]
+    if isinstance(material, dict) and not (material["E"] > 0 and -1 < v["nu"] < 0.5 and v["weight"] >= 0):
+        raise ValueError("E must be > 0, ν between −1 and 0.5 and the unit weight ≥ 0")
+    return viaduct(v["spans"], v["element"], section, material, v["line_mass"], v["tracks"], v["eccentricity"],
+                   v["zeta"], v["train"], v["speed"], v["cars"])

@@ -1,0 +1,187 @@
+"""File → New bridge… / Model → Generate bridge…: a continuous girder from a few inputs.
+
+:class:`BridgeWizard` edits the inputs of :func:`projects.generator.from_values` (spans, member
+length, section from the library or typed, material, superimposed line mass, one or two tracks,
+damping, train, its cars and speed) and shows a live summary of the valid project they make
+(members, joints, mass per length) or why they make none (the generator's reason or the first
+validation problem; OK is then disabled). ``values()`` / ``set_values()`` read and set the inputs
+in SI units (the fields show GPa, kN/m³, km/h and % where those read better); ``document()`` is the
+generated project, or None. The main window asks about unsaved changes and replaces the document
+(``MainWindow.create_bridge``); the generation itself is in ``projects/``.
+"""
+from __future__ import annotations
+
+from PySide6.QtWidgets import (QComboBox, QDialog, QDialogButtonBox, QDoubleSpinBox, QFormLayout, QLabel,
+                               QLineEdit, QSpinBox, QStackedWidget, QVBoxLayout, QWidget)
+
+from projects import generator
+from projects.document import Project
+from projects.section_library import MATERIALS
+from projects.validation import validate
+from projects.vehicle_library import LIBRARY
+
+#: The train box's entry for no train (no analysis).
+NO_TRAIN = "(none)"
+#: Section kinds as the dialog names them.
+SECTION_TITLES = {"box": "single-cell box girder", "rectangle": "solid rectangle", "typed": "typed A, I, J"}
+#: Number inputs: key → (label with unit, factor from SI to the field, minimum, maximum, decimals).
+NUMBERS = {
+    "element": ("member length (m)", 1.0, 0.1, 100.0, 2),
+    "b": ("width b (m)", 1.0, 0.01, 50.0, 3), "h": ("height h (m)", 1.0, 0.01, 20.0, 3),
+    "t_w": ("web thickness t_w (m)", 1.0, 0.001, 5.0, 3), "t_top": ("top flange t_top (m)", 1.0, 0.001, 5.0, 3),
+    "t_bottom": ("bottom flange t_bottom (m)", 1.0, 0.001, 5.0, 3),
+    "A": ("A (m²)", 1.0, 1e-4, 1e3, 4), "Iy": ("I_y, vertical bending (m⁴)", 1.0, 1e-6, 1e4, 6),
+    "Iz": ("I_z, lateral bending (m⁴)", 1.0, 1e-6, 1e4, 6), "J": ("J, torsion (m⁴)", 1.0, 1e-6, 1e4, 6),
+    "E": ("E (GPa)", 1e-9, 0.1, 1000.0, 2), "nu": ("Poisson's ratio ν", 1.0, 0.0, 0.49, 3),
+    "weight": ("unit weight (kN/m³)", 1e-3, 0.0, 100.0, 2),
+    "line_mass": ("superimposed line mass, ballast and track (kg/m)", 1.0, 0.0, 1e6, 0),
+    "eccentricity": ("track eccentricity ± e (m)", 1.0, 0.01, 20.0, 3),
+    "zeta": ("damping ζ (%)", 100.0, 0.0, 20.0, 2), "speed": ("speed (km/h)", 3.6, 1.0, 1000.0, 1),
+}
+SECTION_KEYS = {"box": ("b", "h", "t_w", "t_top", "t_bottom"), "rectangle": ("b", "h"), "typed": ("A", "Iy", "Iz", "J")}
+
+
+class BridgeWizard(QDialog):
+    """The inputs of a generated bridge, a live summary, OK / Cancel."""
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.setWindowTitle("New bridge")
+        self.numbers: dict[str, QDoubleSpinBox] = {}
+        self.spans = QLineEdit()
+        self.spans.setToolTip("span lengths in m, separated by commas or spaces")
+        self.section = QComboBox()
+        for kind in generator.SECTION_KINDS:
+            self.section.addItem(SECTION_TITLES[kind], kind)
+        self.material = QComboBox()
+        self.material.addItems([*MATERIALS, generator.TYPED])
+        self.tracks = QSpinBox()
+        self.tracks.setRange(1, 2)
+        self.train = QComboBox()
+        self.train.addItems([NO_TRAIN, *LIBRARY])
+        self.cars = QSpinBox()
+        self.cars.setRange(1, 20)
+        self.summary = QLabel()
+        self.summary.setWordWrap(True)
+
+        form = QFormLayout()
+        form.addRow("spans (m)", self.spans)
+        form.addRow(NUMBERS["element"][0], self._number("element"))
+        form.addRow("section", self.section)
+        self.section_pages = QStackedWidget()
+        for kind in generator.SECTION_KINDS:
+            self.section_pages.addWidget(self._page(SECTION_KEYS[kind], shared=kind == "rectangle"))
+        form.addRow(self.section_pages)
+        form.addRow("material", self.material)
+        self.material_page = self._page(("E", "nu", "weight"))
+        form.addRow(self.material_page)
+        form.addRow(NUMBERS["line_mass"][0], self._number("line_mass"))
+        form.addRow("tracks", self.tracks)
+        form.addRow(NUMBERS["eccentricity"][0], self._number("eccentricity"))
+        form.addRow(NUMBERS["zeta"][0], self._number("zeta"))
+        form.addRow("train (library vehicle)", self.train)
+        form.addRow("cars (coupled)", self.cars)
+        form.addRow(NUMBERS["speed"][0], self._number("speed"))
+        self.buttons = QDialogButtonBox(QDialogButtonBox.Ok | QDialogButtonBox.Cancel)
+        self.buttons.accepted.connect(self.accept)
+        self.buttons.rejected.connect(self.reject)
+        layout = QVBoxLayout(self)
+        layout.addLayout(form)
+        layout.addWidget(self.summary)
+        layout.addWidget(self.buttons)
+
+        self.set_values(generator.default_values())
+        self.spans.textChanged.connect(self.refresh)
+        for box in (self.section, self.material, self.train):
+            box.currentIndexChanged.connect(self.refresh)
+        self.tracks.valueChanged.connect(self.refresh)
+        self.cars.valueChanged.connect(self.refresh)
+        for spin in self.numbers.values():
+            spin.valueChanged.connect(self.refresh)
+
+    def _number(self, key: str) -> QDoubleSpinBox:
+        _, _, lo, hi, decimals = NUMBERS[key]
+        spin = QDoubleSpinBox()
+        spin.setDecimals(decimals)
+        spin.setRange(lo, hi)
+        self.numbers[key] = spin
+        return spin
+
+    def _page(self, keys, shared: bool = False) -> QWidget:
+        """A form of number fields; ``shared``: the box's b and h, shown again (one value each)."""
+        page = QWidget()
+        form = QFormLayout(page)
+        form.setContentsMargins(16, 0, 0, 0)
+        for key in keys:
+            form.addRow(NUMBERS[key][0], self._mirror(key) if shared else self._number(key))
+        return page
+
+    def _mirror(self, key: str) -> QDoubleSpinBox:
+        """A second field for an input shown on two pages, kept equal to the first."""
+        first = self.numbers[key]
+        spin = QDoubleSpinBox()
+        spin.setDecimals(first.decimals())
+        spin.setRange(first.minimum(), first.maximum())
+        spin.valueChanged.connect(first.setValue)
+        first.valueChanged.connect(spin.setValue)
+        return spin
+
+    # ---- inputs ---------------------------------------------------------------------------------
+    def values(self) -> dict:
+        """The inputs (SI; spans a list of m, or the text typed when it is not a list of numbers)."""
+        text = self.spans.text().replace(",", " ").split()
+        try:
+            spans = [float(s) for s in text]
+        except ValueError:
+            spans = self.spans.text()
+        out = {key: spin.value() / NUMBERS[key][1] for key, spin in self.numbers.items()}
+        train = self.train.currentText()
+        out.update(spans=spans, section=self.section.currentData(), material=self.material.currentText(),
+                   tracks=self.tracks.value(), train=None if train == NO_TRAIN else train, cars=self.cars.value())
+        return out
+
+    def set_values(self, values: dict) -> None:
+        """Set the inputs given (keys of projects.generator.default_values, SI)."""
+        for key, value in values.items():
+            if key in self.numbers:
+                self.numbers[key].setValue(value * NUMBERS[key][1])
+        if "spans" in values:
+            self.spans.setText(", ".join(f"{L:g}" for L in values["spans"]))
+        if "section" in values:
+            self.section.setCurrentIndex(self.section.findData(values["section"]))
+        if "material" in values:
+            self.material.setCurrentText(values["material"])
+        if "tracks" in values:
+            self.tracks.setValue(values["tracks"])
+        if "cars" in values:
+            self.cars.setValue(values["cars"])
+        if "train" in values:
+            self.train.setCurrentText(values["train"] or NO_TRAIN)
+        self.refresh()
+
+    def generate(self) -> tuple[dict | None, str]:
+        """(the project the inputs make, "") or (None, why they make none)."""
+        values = self.values()
+        if isinstance(values["spans"], str) or not values["spans"]:
+            return None, "spans: type span lengths in m, e.g. 20, 20, 20"
+        try:
+            doc = generator.from_values(values)
+        except ValueError as error:
+            return None, str(error)
+        problems = validate(Project(doc))
+        return (None, str(problems[0])) if problems else (doc, "")
+
+    def document(self) -> dict | None:
+        """The project the inputs make, or None (the summary says why)."""
+        return self.generate()[0]
+
+    def refresh(self) -> None:
+        """Show the inputs of the chosen section and material, and the summary or the reason for none."""
+        self.section_pages.setCurrentIndex(self.section.currentIndex())
+        self.material_page.setVisible(self.material.currentText() == generator.TYPED)
+        self.numbers["eccentricity"].setEnabled(self.tracks.value() == 2)
+        self.numbers["speed"].setEnabled(self.train.currentText() != NO_TRAIN)
+        self.cars.setEnabled(self.train.currentText() != NO_TRAIN)
+        doc, reason = self.generate()
+        self.summary.setText(generator.summary(doc) if doc else f"No bridge: {reason}")
+        self.buttons.button(QDialogButtonBox.Ok).setEnabled(doc is not None)
