@@ -11,8 +11,8 @@ Sections (SI: m, m², m⁴), each returned as a ``sections`` row without its ``i
 
 Materials, each a ``materials`` row without its ``id``: :data:`CONCRETE` classes (E_cm of
 EN 1992-1-1 Table 3.1, ν = 0.2, 25 kN/m³), :data:`STEEL` (E = 210 GPa, ν = 0.3, 77 kN/m³), and
-:func:`material` for typed values. The standards' numbers were not read in a source available
-here: each is marked "to verify" where it is defined.
+:func:`material` for typed values. The standards themselves were not read here (E_cm only in
+reproductions of Table 3.1): each number is marked "to verify" where it is defined.
 """
 from __future__ import annotations
 
@@ -71,8 +71,10 @@ def mass_per_length(section: dict, mat: dict) -> float:
 NU_CONCRETE = 0.2
 #: Unit weight of reinforced and prestressed concrete, 25 kN/m³, EN 1991-1-1 Table A.1 (to verify).
 WEIGHT_CONCRETE = 25.0e3
-#: E_cm (GPa) of the concrete strength classes, EN 1992-1-1 Table 3.1 (to verify: not read in a source
-#: here; the value for C50/60 is the one the bundled examples use).
+#: E_cm (GPa) of the concrete strength classes, EN 1992-1-1 Table 3.1, as two reproductions of the table
+#: give them (buildinghow.com, "Concrete and Steel", Table 3.1 [EC2, 3.1.2(3)]; readle.co.uk, "Concrete
+#: Grades to Eurocodes"): secondary sources, to verify against the standard. They agree with the
+#: table's formula E_cm = 22·(f_cm/10)^0.3 GPa, f_cm = f_ck + 8 MPa, rounded to 1 GPa (tested).
 E_CM_GPA = {"C25/30": 31.0, "C30/37": 33.0, "C35/45": 34.0, "C40/50": 35.0, "C45/55": 36.0, "C50/60": 37.0}
 CONCRETE = {name: material(e * 1e9, NU_CONCRETE, WEIGHT_CONCRETE) for name, e in E_CM_GPA.items()}
 #: Structural steel: E = 210 GPa, ν = 0.3, EN 1993-1-1 §3.2.6 (to verify); 77 kN/m³, EN 1991-1-1

@@ -94,10 +94,17 @@ class BridgeWizard(QDialog):
         self.spans.textChanged.connect(self.refresh)
         for box in (self.section, self.material, self.train):
             box.currentIndexChanged.connect(self.refresh)
+        self.tracks.valueChanged.connect(self._tracks_changed)
         self.tracks.valueChanged.connect(self.refresh)
         self.cars.valueChanged.connect(self.refresh)
         for spin in self.numbers.values():
             spin.valueChanged.connect(self.refresh)
+
+    def _tracks_changed(self, tracks: int) -> None:
+        """The line mass follows the default of the number of tracks while it is the other's default."""
+        line_mass = self.numbers["line_mass"]
+        if line_mass.value() == generator.default_line_mass(3 - tracks):
+            line_mass.setValue(generator.default_line_mass(tracks))
 
     def _number(self, key: str) -> QDoubleSpinBox:
         _, _, lo, hi, decimals = NUMBERS[key]
@@ -141,7 +148,10 @@ class BridgeWizard(QDialog):
         return out
 
     def set_values(self, values: dict) -> None:
-        """Set the inputs given (keys of projects.generator.default_values, SI)."""
+        """Set the inputs given (keys of projects.generator.default_values, SI); the tracks first, so
+        that a line mass given is kept."""
+        if "tracks" in values:
+            self.tracks.setValue(values["tracks"])
         for key, value in values.items():
             if key in self.numbers:
                 self.numbers[key].setValue(value * NUMBERS[key][1])
@@ -151,8 +161,6 @@ class BridgeWizard(QDialog):
             self.section.setCurrentIndex(self.section.findData(values["section"]))
         if "material" in values:
             self.material.setCurrentText(values["material"])
-        if "tracks" in values:
-            self.tracks.setValue(values["tracks"])
         if "cars" in values:
             self.cars.setValue(values["cars"])
         if "train" in values:

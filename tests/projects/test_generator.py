@@ -64,6 +64,14 @@ def test_bad_dimensions_are_refused():
         sl.box(1.0, 1.0, 0.0, 0.2)
 
 
+def test_concrete_moduli_follow_the_table_formula():
+    """EN 1992-1-1 Table 3.1: E_cm = 22·(f_cm/10)^0.3 GPa with f_cm = f_ck + 8 MPa; the table lists it
+    rounded to 1 GPa (C30/37: 22·3.8^0.3 = 32.8 → 33 GPa)."""
+    for name, e in sl.E_CM_GPA.items():
+        fck = float(name[1:].split("/")[0])
+        assert e == round(22 * ((fck + 8) / 10) ** 0.3), name
+
+
 def test_materials():
     """G = E/(2(1 + ν)); density = 25 kN/m³ / g for concrete; ρA is the girder's mass per length."""
     c = sl.MATERIALS["C50/60"]

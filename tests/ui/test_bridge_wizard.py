@@ -47,6 +47,20 @@ def test_set_values_two_tracks_typed_section(wizard):
     assert not wizard.material_page.isHidden() and wizard.section_pages.currentIndex() == 2
 
 
+def test_the_line_mass_follows_the_tracks_while_it_is_a_default(wizard):
+    """The defaults of projects.generator.default_line_mass for one and two tracks; a typed value stays."""
+    from projects.generator import default_line_mass
+
+    wizard.set_values({"tracks": 2})
+    assert wizard.values()["line_mass"] == default_line_mass(2)
+    wizard.set_values({"tracks": 1})
+    assert wizard.values()["line_mass"] == default_line_mass(1)
+    wizard.set_values({"line_mass": 5000.0, "tracks": 2})
+    assert wizard.values()["line_mass"] == 5000.0
+    wizard.set_values({"tracks": 1, "line_mass": default_line_mass(2)})  # given with the tracks: kept
+    assert wizard.values()["line_mass"] == default_line_mass(2)
+
+
 @pytest.mark.parametrize("spans", ["20, x", ""])
 def test_bad_spans_are_a_message_and_no_ok(wizard, spans):
     wizard.spans.setText(spans)
