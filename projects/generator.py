@@ -17,7 +17,7 @@ from solver.constants import G_ACCEL
 from . import section_library
 from .document import empty_document
 from .examples.models import ballasted_track_sdl
-from .vehicle_library import library_row
+from .vehicle_library import LIBRARY, library_row
 
 #: 3 × 20 m (the issue's example viaduct).
 SPANS = (20.0, 20.0, 20.0)
@@ -103,6 +103,10 @@ def viaduct(spans=SPANS, element: float = ELEMENT, section: dict | None = None, 
         raise ValueError(f"cars must be a whole number ≥ 1, not {cars!r}")
     counts = divisions(spans, element)
     sec = dict(section if section is not None else section_library.box(**BOX))
+    if isinstance(material, str) and material not in section_library.MATERIALS:
+        raise ValueError(f"no material '{material}' (library: {', '.join(section_library.MATERIALS)})")
+    if train is not None and train not in LIBRARY:
+        raise ValueError(f"no library vehicle '{train}'")
     mat = dict(section_library.MATERIALS[material] if isinstance(material, str) else material)
     mat_id = material if isinstance(material, str) else "girder material"
     line_mass = default_line_mass(tracks) if line_mass is None else float(line_mass)
@@ -126,7 +130,7 @@ def viaduct(spans=SPANS, element: float = ELEMENT, section: dict | None = None, 
     if tracks == 1:
         doc["tracks"] = [{"id": "track 1", "members": [m["id"] for m in deck]}]
     else:
-        doc["materials"].append({"id": "dummy", "E": mat["E"], "G": mat["G"], "density": 0.0})
+        doc["materials"].append({**mat, "id": "dummy", "density": 0.0})
         doc["sections"].append({"id": "dummy", **DUMMY})
         for t, y in ((1, -eccentricity), (2, eccentricity)):
             doc["joints"] += [{"id": f"R{t}.{k}", "x": x, "y": y, "z": 0.0} for k, x in enumerate(xs)]

@@ -7,9 +7,9 @@ spreadsheets of every table at the bottom (``spreadsheetsDock``) beside the run
 log (``logDock``); the centre holds the model view, the editors (vehicles,
 trains, irregularities, speed profiles, analyses), the speed sweeps and the results as tabs.
 
-Files: New, New bridge (:mod:`ui.bridge_wizard`, also Model → Generate bridge), Open, Open example, Open recent, Save, Save As; the title shows
-the file and ``[*]`` when the undo stack is not at its clean (saved) state;
-closing asks before losing changes. The document is autosaved to a recovery
+Files: New, New bridge (:mod:`ui.bridge_wizard`, also Model → Generate bridge), Open, Open
+example, Open recent, Save, Save As; the title shows the file and ``[*]`` when the undo stack is
+not at its clean (saved) state; closing asks before losing changes. The document is autosaved to a recovery
 file (:mod:`ui.autosave`) and offered back when the project is opened after a
 session that did not end cleanly.
 

@@ -117,6 +117,19 @@ def test_no_train_no_analysis():
     assert data["analyses"] == [] and data["trains"] == []
 
 
+def test_unknown_names_and_bad_inputs_are_value_errors():
+    for kwargs in ({"material": "C99/99"}, {"train": "TGV"}, {"tracks": 3}, {"tracks": 2, "eccentricity": 0.0},
+                   {"speed": 0.0}, {"cars": 0}, {"spans": [1e5], "element": 1.0}):
+        with pytest.raises(ValueError):
+            viaduct(**kwargs)
+
+
+def test_a_typed_material_without_g_takes_the_format_default():
+    data = viaduct(material={"E": 30e9, "density": 2400.0}, tracks=2)
+    check(Project(data))
+    assert [m["id"] for m in data["materials"]] == ["girder material", "dummy"]
+
+
 def test_static_deflection_of_three_equal_spans():
     """Dead load (self weight ρAg + superimposed line mass·g) q on three equal continuous spans L.
 
