@@ -21,21 +21,24 @@ from .vehicle_library import LIBRARY, library_row
 
 #: 3 × 20 m (the issue's example viaduct).
 SPANS = (20.0, 20.0, 20.0)
-#: Target member length (m); 1–2 m members resolve the first modes of 20–40 m spans.
+#: Target member length (m): 10 members per 20 m span resolve its first bending modes (engineering
+#: judgement, to verify with a finer mesh for higher modes; the bundled examples use 0.5–1 m).
 ELEMENT = 2.0
 #: Default girder: a single-cell box 5.0 m wide, 2.0 m deep (span/depth 10), 0.40 m webs, 0.30 m
 #: flanges — a plausible single-track deck, not taken from a standard (to verify for a design).
 BOX = dict(b=5.0, h=2.0, t_w=0.40, t_top=0.30, t_bottom=0.30)
 MATERIAL = "C50/60"
-#: Track centres ± 2.25 m apart from the deck axis: 4.5 m track spacing, as the double-track example.
+#: Track centres at ± 2.25 m from the deck axis: 4.5 m track spacing, as the double-track example (the
+#: usual spacing of high-speed lines; to verify against the line's standard).
 ECCENTRICITY = 2.25
 #: ζ = 1 %: EN 1991-2 Table 6.6, prestressed concrete, span ≥ 20 m (to verify; as the examples).
 ZETA = 0.01
-#: The highest frequency of interest (Hz), the analyses' f_interest default, the Rayleigh f2 and the Δt basis.
+#: The highest frequency of interest (Hz): the analyses' f_interest default (docs/project-format.md),
+#: the examples' Rayleigh f2 and the Δt basis.
 F_INTEREST = 30.0
 #: Steps per period at F_INTEREST (Δt = 1/(8·30 Hz) ≈ 4 ms, as the viaduct example).
 STEPS_PER_PERIOD = 8
-#: 200 km/h.
+#: 200 km/h (issue 13's default analysis).
 SPEED = 200.0 / 3.6
 #: The library train: ICE 3 coaches (projects.vehicle_library), two coupled, as the examples.
 TRAIN = "ICE 3 coach"
