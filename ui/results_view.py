@@ -29,7 +29,8 @@
 
 Displacements are total (dead load included) unless "from the static state" is ticked (then the
 coupled static state the run starts from is subtracted: the train's dynamic share). Global z is up.
-All time plots share one time range (:func:`ui.plots.link_x_ranges`): zooming one zooms all.
+All time plots share one time range (:func:`ui.plots.link_x_ranges`): zooming one zooms all. Plots
+stacked in one tab keep :data:`STACKED_PLOT_MIN_HEIGHT` each and scroll when the tab is lower.
 
 Animation: the slider and the play button set the time t (s); every time plot shows a cursor line
 there and ``timeChanged(t)`` is emitted. The main window passes :meth:`ResultsView.frame_at` to the
@@ -60,6 +61,7 @@ from PySide6.QtWidgets import (
     QHBoxLayout,
     QLabel,
     QMenu,
+    QScrollArea,
     QSlider,
     QSplitter,
     QTabWidget,
@@ -97,6 +99,9 @@ _FORCES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 #: Member end-force components ("i Fz": end i, local z).
 _END_FORCES = tuple(f"{end} {c}" for end in ("i", "j") for c in _FORCES)
 _PLAY_INTERVAL_MS = 40
+#: The least height (px) of a plot stacked with others in a tab (readout, title, axes and about 100 px
+#: of data); when the tab is lower, its plots scroll instead of shrinking.
+STACKED_PLOT_MIN_HEIGHT = 200
 _PLAY_SPEEDS = (0.1, 0.25, 0.5, 1.0, 2.0, 5.0)
 
 
@@ -432,9 +437,16 @@ class ResultsView(QWidget):
         if form is not None:
             layout.addLayout(form)
         split = QSplitter(Qt.Vertical)
+        split.setChildrenCollapsible(False)
         for p in panels:
+            p.setMinimumHeight(STACKED_PLOT_MIN_HEIGHT)
             split.addWidget(p)
-        layout.addWidget(split, 1)
+        scroll = QScrollArea()
+        scroll.setObjectName("stackedPlots")
+        scroll.setWidgetResizable(True)  # the plots fill the tab, and scroll when it is lower than their minimum
+        scroll.setFrameShape(QScrollArea.NoFrame)
+        scroll.setWidget(split)
+        layout.addWidget(scroll, 1)
         return box
 
     def _build_animation_bar(self) -> QHBoxLayout:
@@ -541,6 +553,7 @@ class ResultsView(QWidget):
                                       (self.connectivity_table, ([], []) if rf is None else _connectivity(rf))):
             old = view.model()
             view.setModel(TableModel(self.controller, _ResultRows(columns, rows), self))
+            view.fit_columns()
             old.deleteLater()
 
     def _wheel_items(self):
@@ -850,4 +863,3 @@ class ResultsView(QWidget):
                 wheels[on] += wheel_scale * np.column_stack(
                     [np.interp(s[on], track.s_joint, on_deck[:, c], left=0.0, right=0.0) for c in range(3)])
         return wheels
-        return u, wheels

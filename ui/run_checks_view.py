@@ -46,7 +46,7 @@ class RunChecksView(QWidget):
         """Show the checks of results ``rf`` (None: none); ``stale``: not of the open project."""
         self.checks = RunChecks(message=NO_RESULTS) if rf is None else run_checks(rf, stale)
         self.model.refresh()
-        self.table.resizeColumnsToContents()
+        self.table.fit_columns()
         self.summary.setStyleSheet(MESSAGE_STYLE if self.checks.message else "")
         self.summary.setText(self.checks.message or self._summary())
 

@@ -901,6 +901,7 @@ class SweepView(LazyRefresh, QWidget):
         self.result = result
         _set_columns(self.cases_model, _case_columns(result.cases if result is not None else ()))
         self.cases_model.refresh()
+        self.cases_table.fit_columns()
         self._show_design(result)
         self._update_checks()
         self._show_summary()
@@ -943,7 +944,7 @@ class SweepView(LazyRefresh, QWidget):
             setattr(self, name, rows(self.design_values))
             _set_columns(model, _text_columns(getattr(self, name)[0]))
             model.refresh()
-            table.resizeColumnsToContents()
+            table.fit_columns()
 
     def _update_checks(self) -> None:
         """Recompute the checks of the shown sweep from the current limits and line speed, and redraw.
@@ -958,6 +959,8 @@ class SweepView(LazyRefresh, QWidget):
         _set_columns(self.checks_model, _check_columns(self.checks))
         self.checks_model.refresh()
         self.bridge_model.refresh()
+        for table in (self.checks_table, self.bridge_table):
+            table.fit_columns()
         self._limits = limits
         self._plot()
 

@@ -463,6 +463,12 @@ class TableView(QTableView):
         rect = self.visualRect(self.model().index(row, column))
         QToolTip.showText(self.viewport().mapToGlobal(rect.bottomLeft()), message, self.viewport(), rect, 8000)
 
+    def fit_columns(self) -> None:
+        """Size every column to its header and contents (call after filling a read-only table), the
+        last stretching over the room left: no text is elided while the table has room for it."""
+        self.resizeColumnsToContents()
+        self.horizontalHeader().setStretchLastSection(True)
+
     def table_model(self) -> TableModel:
         return self.model()
 

@@ -10,12 +10,14 @@ import json
 
 import numpy as np
 import pytest
+from PySide6.QtWidgets import QScrollArea
 
 from projects.commands import InsertRows, SetCell
 from projects.examples import example_path, list_examples
 from projects.fileio import load_project, save_project
 from projects.validation import validate
 from ui.main_window import MainWindow
+from ui.results_view import STACKED_PLOT_MIN_HEIGHT
 
 
 class Answers:
@@ -406,3 +408,24 @@ def test_the_help_menu_shows_the_guide_the_shortcuts_and_the_versions(window):
     assert version("numpy") in w._help["About vtsi"].browser.toPlainText()
     for dialog in w._help.values():
         dialog.close()
+
+
+def test_stacked_plots_keep_a_readable_height_and_scroll(window, qtbot):
+    """Issue 13 item 7: at the default size (1600×1000) each of the three plots of the Bridge joint
+    tab (the output joint's u, v, a) is at least STACKED_PLOT_MIN_HEIGHT high; the tab scrolls to
+    the ones below instead of squeezing them."""
+    w = window()
+    w.resize(1600, 1000)
+    w.show()
+    qtbot.waitExposed(w)
+    assert w.run.run_blocking()
+    rv = w.results_view
+    rv.tabs.setCurrentIndex([rv.tabs.tabText(i) for i in range(rv.tabs.count())].index("Bridge joint"))
+    qtbot.wait(1)  # the layout of the shown tab
+    panels = [rv.panel(f"joint_{q}") for q in "uva"]
+    heights = [p.height() for p in panels]
+    assert all(h >= STACKED_PLOT_MIN_HEIGHT for h in heights), heights
+    scroll = rv.tabs.currentWidget().findChild(QScrollArea, "stackedPlots")
+    assert panels[-1].isVisibleTo(scroll.widget())
+    if sum(heights) > scroll.viewport().height():
+        assert scroll.verticalScrollBar().maximum() > 0

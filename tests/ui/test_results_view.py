@@ -312,3 +312,22 @@ def test_the_legend_can_be_hidden_from_the_plot_menu(view_for):
     assert not panel.legend.isVisible()
     panel.legend_action.setChecked(True)
     assert panel.legend.isVisible()
+
+
+def elided_columns(table) -> list[int]:
+    """The columns of a filled table narrower than their header's or their contents' size hint."""
+    header = table.horizontalHeader()
+    return [c for c in range(table.model().columnCount())
+            if header.sectionSize(c) < max(header.sectionSizeFromContents(c).width(), table.sizeHintForColumn(c))]
+
+
+def test_the_peaks_table_fits_its_columns_to_their_contents(view_for, qtbot):
+    """Issue 13 item 7: no column of the Peaks table is cut while the table has room for it."""
+    view = view_for("paper-two-span")
+    view.resize(1600, 900)
+    view.show()
+    qtbot.waitExposed(view)
+    view.tabs.setCurrentWidget(view.peaks_table)
+    table = view.peaks_table
+    assert table.model().rowCount() > 0 and elided_columns(table) == []
+    assert table.horizontalHeader().stretchLastSection()

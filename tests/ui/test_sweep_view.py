@@ -23,6 +23,7 @@ from solver.design_checks import DEFAULT_LIMITS, check
 from tests.projects.test_sweep import BrokenPool
 from ui.sweep_view import SweepView, progress_text
 
+from .test_results_view import elided_columns
 from .test_run_worker import RUN_TIMEOUT_MS, make_run  # noqa: F401 - make_run is a fixture
 
 AID = "230 km/h"
@@ -679,3 +680,15 @@ def test_a_worker_crash_is_a_message_naming_the_case(make_view, qtbot, monkeypat
     assert "Traceback" not in status and "BrokenProcessPool" not in status
     assert log[-1] == ("error", status.removeprefix("failed: "))
     assert view.result is None and view.live is None and view.run_button.isEnabled()
+
+
+def test_the_checks_and_cases_tables_fit_their_columns_to_their_contents(make_view, qtbot):
+    """Issue 13 item 7: after a sweep no column of the Checks or Cases table is cut while there is room."""
+    view = make_view()
+    view.resize(1600, 1000)
+    view.show()
+    qtbot.waitExposed(view)
+    set_sweep(view, {"from": 200, "to": 220, "step": 10})
+    assert view.run_sweep_blocking(timeout_s=60)
+    for table in (view.checks_table, view.cases_table):
+        assert table.model().rowCount() > 0 and elided_columns(table) == []
