@@ -21,7 +21,8 @@
   acceleration limits (:func:`projects.run_checks.run_limits`), none for stale results. A note above
   the plots when the run had contact tension or loss of contact (:func:`projects.run_checks.contact_note`).
 * **Peaks** — the numbers of :func:`projects.summary.summarise` with where and when they occur,
-  plus the peak car-body acceleration; **Wheels on members** — the member under each wheel, one
+  plus the peak car-body acceleration (the columns fitted to their texts when the tab is shown);
+  **Wheels on members** — the member under each wheel, one
   row each time any wheel moves onto another member.
 * **Checks** — the EN checks one run answers, as a sweep of that one speed checks them
   (:class:`ui.run_checks_view.RunChecksView`, :func:`projects.run_checks.run_checks`), computed
@@ -311,7 +312,9 @@ class ResultsView(QWidget):
         # plots are drawn per tab, when the tab is shown (or a panel is asked for): "group" → draw
         self._draw = {"lambda": self._plot_lambda, "joint": self._plot_joint, "vehicle": self._plot_vehicle,
                       "forces": self._plot_forces, "envelopes": self._plot_envelopes,
-                      "checks": lambda: self.checks_view.show_checks(self.results, self.run.stale)}
+                      "checks": lambda: self.checks_view.show_checks(self.results, self.run.stale),
+                      # the Peaks columns fitted to their texts (slow: Qt asks every cell), when shown
+                      "peaks": lambda: self.peaks_table.fit_columns()}
         self._tab_group: dict[int, str] = {}
         self._panel_group: dict[str, str] = {}
         self._outdated: set[str] = set()
@@ -426,7 +429,7 @@ class ResultsView(QWidget):
         self.peaks_table.setObjectName("peaksTable")
         self.connectivity_table = TableView(TableModel(self.controller, _ResultRows([], []), self))
         self.connectivity_table.setObjectName("wheelMemberTable")
-        self._add_tab(self.peaks_table, "Peaks", [])
+        self._add_tab(self.peaks_table, "Peaks", [], "peaks")
         self._add_tab(self.connectivity_table, "Wheels on members", [])
 
     @staticmethod
@@ -553,7 +556,6 @@ class ResultsView(QWidget):
                                       (self.connectivity_table, ([], []) if rf is None else _connectivity(rf))):
             old = view.model()
             view.setModel(TableModel(self.controller, _ResultRows(columns, rows), self))
-            view.fit_columns()
             old.deleteLater()
 
     def _wheel_items(self):

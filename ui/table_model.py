@@ -419,6 +419,8 @@ class TableModel(QAbstractTableModel):
 
 #: Largest block of cells one paste may hold (a 100 000-point irregularity is 200 000 cells).
 MAX_PASTE_CELLS = 500_000
+#: How many rows :meth:`TableView.fit_columns` measures (the visible ones, then the first).
+FIT_ROWS = 200
 
 
 def to_tsv(grid: list[list[str]]) -> str:
@@ -465,7 +467,10 @@ class TableView(QTableView):
 
     def fit_columns(self) -> None:
         """Size every column to its header and contents (call after filling a read-only table), the
-        last stretching over the room left: no text is elided while the table has room for it."""
+        last stretching over the room left: no text is elided while the table has room for it. The
+        contents are measured in the first :data:`FIT_ROWS` rows (Qt asks every cell for its text:
+        a long table would stall the GUI)."""
+        self.horizontalHeader().setResizeContentsPrecision(FIT_ROWS)
         self.resizeColumnsToContents()
         self.horizontalHeader().setStretchLastSection(True)
 
