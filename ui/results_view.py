@@ -313,8 +313,8 @@ class ResultsView(QWidget):
         self._draw = {"lambda": self._plot_lambda, "joint": self._plot_joint, "vehicle": self._plot_vehicle,
                       "forces": self._plot_forces, "envelopes": self._plot_envelopes,
                       "checks": lambda: self.checks_view.show_checks(self.results, self.run.stale),
-                      # the Peaks columns fitted to their texts (slow: Qt asks every cell), when shown
-                      "peaks": lambda: self.peaks_table.fit_columns()}
+                      # the Peaks columns fitted to all their texts (slow: Qt asks every cell), when shown
+                      "peaks": lambda: self.peaks_table.fit_columns(rows=-1)}
         self._tab_group: dict[int, str] = {}
         self._panel_group: dict[str, str] = {}
         self._outdated: set[str] = set()

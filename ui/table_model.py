@@ -419,7 +419,7 @@ class TableModel(QAbstractTableModel):
 
 #: Largest block of cells one paste may hold (a 100 000-point irregularity is 200 000 cells).
 MAX_PASTE_CELLS = 500_000
-#: How many rows :meth:`TableView.fit_columns` measures (the visible ones, then the first).
+#: How many rows beyond the visible ones :meth:`TableView.fit_columns` measures by default.
 FIT_ROWS = 200
 
 
@@ -465,12 +465,12 @@ class TableView(QTableView):
         rect = self.visualRect(self.model().index(row, column))
         QToolTip.showText(self.viewport().mapToGlobal(rect.bottomLeft()), message, self.viewport(), rect, 8000)
 
-    def fit_columns(self) -> None:
+    def fit_columns(self, rows: int = FIT_ROWS) -> None:
         """Size every column to its header and contents (call after filling a read-only table), the
         last stretching over the room left: no text is elided while the table has room for it. The
-        contents are measured in the first :data:`FIT_ROWS` rows (Qt asks every cell for its text:
-        a long table would stall the GUI)."""
-        self.horizontalHeader().setResizeContentsPrecision(FIT_ROWS)
+        contents are measured in the visible rows and ``rows`` more (-1: all; Qt asks every cell for
+        its text several times: a long table would stall the GUI)."""
+        self.horizontalHeader().setResizeContentsPrecision(rows)
         self.resizeColumnsToContents()
         self.horizontalHeader().setStretchLastSection(True)
 

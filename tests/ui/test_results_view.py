@@ -317,6 +317,7 @@ def test_the_legend_can_be_hidden_from_the_plot_menu(view_for):
 def elided_columns(table) -> list[int]:
     """The columns of a filled table narrower than their header's or their contents' size hint."""
     header = table.horizontalHeader()
+    header.setResizeContentsPrecision(-1)  # every row's text
     return [c for c in range(table.model().columnCount())
             if header.sectionSize(c) < max(header.sectionSizeFromContents(c).width(), table.sizeHintForColumn(c))]
 
