@@ -278,6 +278,14 @@ def put_path(node: dict, path: tuple, value) -> None:
 
 # ---- the Qt model ------------------------------------------------------------------------------
 
+#: The item roles :meth:`TableModel.data` answers (looked up once: ``Qt.DisplayRole`` costs microseconds a
+#: time in PySide6, and Qt asks every cell for about ten roles when it sizes a column).
+_DISPLAY, _EDIT, _BACKGROUND, _TOOLTIP, _ALIGNMENT = (
+    Qt.ItemDataRole.DisplayRole, Qt.ItemDataRole.EditRole, Qt.ItemDataRole.BackgroundRole,
+    Qt.ItemDataRole.ToolTipRole, Qt.ItemDataRole.TextAlignmentRole)
+_RIGHT = int(Qt.AlignRight | Qt.AlignVCenter)
+
+
 class TableModel(QAbstractTableModel):
     """A spreadsheet over a rows adapter, editing through ``controller.push``.
 
@@ -351,26 +359,26 @@ class TableModel(QAbstractTableModel):
         return base | Qt.ItemIsEditable if self.adapter.columns[index.column()].editable else base
 
     # cells
-    def data(self, index, role=Qt.DisplayRole):
+    def data(self, index, role=_DISPLAY):
         if not index.isValid() or index.row() >= self._n:
             return None
         column = self.adapter.columns[index.column()]
         project = self.controller.project
-        if role in (Qt.DisplayRole, Qt.EditRole):
+        if role in (_DISPLAY, _EDIT):
             value = self.adapter.value(project, index.row(), column)
-            if role == Qt.EditRole and isinstance(value, float):
+            if role == _EDIT and isinstance(value, float):
                 return repr(value)
             return column.format(value)
-        if role in (Qt.BackgroundRole, Qt.ToolTipRole):
+        if role in (_BACKGROUND, _TOOLTIP):
             problems = self.adapter.problems(self.controller, index.row())
             message = problems.get(column.field) or (problems.get("") if index.column() == 0 else None)
-            if role == Qt.ToolTipRole:
+            if role == _TOOLTIP:
                 return message or column.tip or None
             if message:
                 return INVALID_BRUSH
             return None if column.editable else READ_ONLY_BRUSH
-        if role == Qt.TextAlignmentRole and column.kind in ("number", "int"):
-            return int(Qt.AlignRight | Qt.AlignVCenter)
+        if role == _ALIGNMENT and column.kind in ("number", "int"):
+            return _RIGHT
         return None
 
     def setData(self, index, value, role=Qt.EditRole):  # noqa: N802 - Qt
