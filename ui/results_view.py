@@ -21,7 +21,8 @@
   acceleration limits (:func:`projects.run_checks.run_limits`), none for stale results. A note above
   the plots when the run had contact tension or loss of contact (:func:`projects.run_checks.contact_note`).
 * **Peaks** — the numbers of :func:`projects.summary.summarise` with where and when they occur,
-  plus the peak car-body acceleration; **Wheels on members** — the member under each wheel, one
+  plus the peak car-body acceleration (the columns fitted to their texts when the tab is shown);
+  **Wheels on members** — the member under each wheel, one
   row each time any wheel moves onto another member.
 * **Checks** — the EN checks one run answers, as a sweep of that one speed checks them
   (:class:`ui.run_checks_view.RunChecksView`, :func:`projects.run_checks.run_checks`), computed
@@ -29,7 +30,8 @@
 
 Displacements are total (dead load included) unless "from the static state" is ticked (then the
 coupled static state the run starts from is subtracted: the train's dynamic share). Global z is up.
-All time plots share one time range (:func:`ui.plots.link_x_ranges`): zooming one zooms all.
+All time plots share one time range (:func:`ui.plots.link_x_ranges`): zooming one zooms all. Plots
+stacked in one tab keep :data:`STACKED_PLOT_MIN_HEIGHT` each and scroll when the tab is lower.
 
 Animation: the slider and the play button set the time t (s); every time plot shows a cursor line
 there and ``timeChanged(t)`` is emitted. The main window passes :meth:`ResultsView.frame_at` to the
@@ -60,6 +62,7 @@ from PySide6.QtWidgets import (
     QHBoxLayout,
     QLabel,
     QMenu,
+    QScrollArea,
     QSlider,
     QSplitter,
     QTabWidget,
@@ -97,6 +100,9 @@ _FORCES = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 #: Member end-force components ("i Fz": end i, local z).
 _END_FORCES = tuple(f"{end} {c}" for end in ("i", "j") for c in _FORCES)
 _PLAY_INTERVAL_MS = 40
+#: The least height (px) of a plot stacked with others in a tab (readout, title, axes and about 100 px
+#: of data); when the tab is lower, its plots scroll instead of shrinking.
+STACKED_PLOT_MIN_HEIGHT = 200
 _PLAY_SPEEDS = (0.1, 0.25, 0.5, 1.0, 2.0, 5.0)
 
 
@@ -306,7 +312,9 @@ class ResultsView(QWidget):
         # plots are drawn per tab, when the tab is shown (or a panel is asked for): "group" → draw
         self._draw = {"lambda": self._plot_lambda, "joint": self._plot_joint, "vehicle": self._plot_vehicle,
                       "forces": self._plot_forces, "envelopes": self._plot_envelopes,
-                      "checks": lambda: self.checks_view.show_checks(self.results, self.run.stale)}
+                      "checks": lambda: self.checks_view.show_checks(self.results, self.run.stale),
+                      # the Peaks columns fitted to all their texts (slow: Qt asks every cell), when shown
+                      "peaks": lambda: self.peaks_table.fit_columns(rows=-1)}
         self._tab_group: dict[int, str] = {}
         self._panel_group: dict[str, str] = {}
         self._outdated: set[str] = set()
@@ -421,7 +429,7 @@ class ResultsView(QWidget):
         self.peaks_table.setObjectName("peaksTable")
         self.connectivity_table = TableView(TableModel(self.controller, _ResultRows([], []), self))
         self.connectivity_table.setObjectName("wheelMemberTable")
-        self._add_tab(self.peaks_table, "Peaks", [])
+        self._add_tab(self.peaks_table, "Peaks", [], "peaks")
         self._add_tab(self.connectivity_table, "Wheels on members", [])
 
     @staticmethod
@@ -432,9 +440,16 @@ class ResultsView(QWidget):
         if form is not None:
             layout.addLayout(form)
         split = QSplitter(Qt.Vertical)
+        split.setChildrenCollapsible(False)
         for p in panels:
+            p.setMinimumHeight(STACKED_PLOT_MIN_HEIGHT)
             split.addWidget(p)
-        layout.addWidget(split, 1)
+        scroll = QScrollArea()
+        scroll.setObjectName("stackedPlots")
+        scroll.setWidgetResizable(True)  # the plots fill the tab, and scroll when it is lower than their minimum
+        scroll.setFrameShape(QScrollArea.NoFrame)
+        scroll.setWidget(split)
+        layout.addWidget(scroll, 1)
         return box
 
     def _build_animation_bar(self) -> QHBoxLayout:
@@ -850,4 +865,3 @@ class ResultsView(QWidget):
                 wheels[on] += wheel_scale * np.column_stack(
                     [np.interp(s[on], track.s_joint, on_deck[:, c], left=0.0, right=0.0) for c in range(3)])
         return wheels
-        return u, wheels
