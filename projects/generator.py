@@ -15,10 +15,13 @@ import math
 from solver.constants import G_ACCEL
 
 from . import section_library
+from .catalogue import TABLE_SPECS
 from .document import empty_document
 from .examples.models import ballasted_track_sdl
 from .vehicle_library import LIBRARY, library_row
 
+#: The properties a sections row needs: the catalogue's required fields of a section (A, Iy, Iz, J).
+SECTION_PROPERTIES = tuple(k for k, f in TABLE_SPECS["sections"].fields.items() if f.required and k != "id")
 #: 3 × 20 m (the issue's example viaduct).
 SPANS = (20.0, 20.0, 20.0)
 #: Target member length (m): 10 members per 20 m span resolve its first bending modes (engineering
@@ -187,7 +190,7 @@ def default_values() -> dict:
     typed = section_library.box(**BOX)
     concrete = section_library.MATERIALS[MATERIAL]
     return {"spans": list(SPANS), "element": ELEMENT, "section": "box", **BOX,
-            **{k: typed[k] for k in ("A", "Iy", "Iz", "J")},
+            **{k: typed[k] for k in SECTION_PROPERTIES},
             "material": MATERIAL, "E": concrete["E"], "nu": section_library.NU_CONCRETE,
             "weight": section_library.WEIGHT_CONCRETE, "line_mass": default_line_mass(1), "tracks": 1,
             "eccentricity": ECCENTRICITY, "zeta": ZETA, "train": TRAIN, "speed": SPEED, "cars": CARS}
@@ -203,7 +206,7 @@ def from_values(values: dict) -> dict:
     elif kind == "rectangle":
         section = section_library.rectangle(v["b"], v["h"])
     elif kind == "typed":
-        section = {k: float(v[k]) for k in ("A", "Iy", "Iz", "J")}
+        section = {k: float(v[k]) for k in SECTION_PROPERTIES}
         if min(section.values()) <= 0:
             raise ValueError("A, Iy, Iz and J must be > 0")
     else:

@@ -38,7 +38,7 @@ NUMBERS = {
     "eccentricity": ("track eccentricity ± e (m)", 1.0, 0.01, 20.0, 3),
     "zeta": ("damping ζ (%)", 100.0, 0.0, 20.0, 2), "speed": ("speed (km/h)", 3.6, 1.0, 1000.0, 1),
 }
-SECTION_KEYS = {"box": ("b", "h", "t_w", "t_top", "t_bottom"), "rectangle": ("b", "h"), "typed": ("A", "Iy", "Iz", "J")}
+SECTION_KEYS = {"box": ("b", "h", "t_w", "t_top", "t_bottom"), "rectangle": ("b", "h"), "typed": generator.SECTION_PROPERTIES}
 
 
 class BridgeWizard(QDialog):
