@@ -9,8 +9,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
-import numpy as np
-
 from .bridge import FullModel, Representation
 from .errors import Fault, SolverError
 from .irregularity import Irregularity

@@ -35,17 +35,18 @@ TABLE_BY = ("time", "position")
 @dataclass(frozen=True)
 class Motion:
     """v(t) piecewise linear through (t[k], v[k]), t[0] = 0, constant v[-1] after t[-1];
-    d[k] = distance travelled at t[k] (m)."""
+    d[k] = distance travelled at t[k] (m); a[k] = acceleration (m/s²) from t[k] on (0 after t[-1])."""
 
     t: np.ndarray
     v: np.ndarray
     d: np.ndarray
+    a: np.ndarray
 
     @classmethod
     def through(cls, t, v) -> Motion:
         t, v = np.asarray(t, dtype=float), np.asarray(v, dtype=float)
         d = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) * np.diff(t))])
-        return cls(t, v, d)
+        return cls(t, v, d, np.append(np.diff(v) / np.diff(t), 0.0))
 
     @property
     def stops(self) -> bool:
@@ -64,18 +65,14 @@ class Motion:
         """v(t) (m/s)."""
         t = np.asarray(t, dtype=float)
         k = self._segment(t)
-        return self.v[k] + self._slope()[k] * np.maximum(t - self.t[k], 0.0)
-
-    def _slope(self) -> np.ndarray:
-        """Acceleration (m/s²) of each segment; 0 after the last breakpoint."""
-        return np.append(np.diff(self.v) / np.diff(self.t), 0.0)
+        return self.v[k] + self.a[k] * np.maximum(t - self.t[k], 0.0)
 
     def distance(self, t) -> np.ndarray:
         """d(t) = ∫₀ᵗ v dt (m), exact; t ≥ 0."""
         t = np.asarray(t, dtype=float)
         k = self._segment(t)
         tau = np.maximum(t - self.t[k], 0.0)
-        return self.d[k] + self.v[k] * tau + 0.5 * self._slope()[k] * tau * tau
+        return self.d[k] + self.v[k] * tau + 0.5 * self.a[k] * tau * tau
 
     def time_at(self, distance: float) -> float:
         """The first t with d(t) = distance (s); inf if the train stops before it."""
@@ -85,8 +82,7 @@ class Motion:
         if k >= len(self.t) - 1:  # beyond the last breakpoint: constant speed
             k = len(self.t) - 1
             return math.inf if self.v[k] == 0.0 else float(self.t[k] + (distance - self.d[k]) / self.v[k])
-        v0, rest = self.v[k], distance - self.d[k]
-        a = (self.v[k + 1] - v0) / (self.t[k + 1] - self.t[k])
+        v0, rest, a = self.v[k], distance - self.d[k], self.a[k]
         if abs(a) < 1e-300:
             return float(self.t[k] + rest / v0)
         # ½ a τ² + v₀ τ − rest = 0, the smaller non-negative root (written to avoid cancellation)

@@ -10,7 +10,6 @@ import platform
 from importlib import metadata
 from pathlib import Path
 
-from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QDialog, QDialogButtonBox, QTextBrowser, QVBoxLayout
 
 #: The source tree's root: the folder holding the packages, README.md and docs/.
@@ -75,8 +74,3 @@ class MarkdownDialog(QDialog):
         layout = QVBoxLayout(self)
         layout.addWidget(self.browser)
         layout.addWidget(buttons)
-
-
-def window_actions(window) -> list[QAction]:
-    """Every action of a window (menus, toolbars, widgets' own)."""
-    return window.findChildren(QAction)

@@ -34,7 +34,7 @@ from .autosave import DEFAULT_INTERVAL_MS, Autosaver, find_recovery
 from .bridge_wizard import BridgeWizard
 from .columns import TITLES, adapter_for
 from .document import DocumentController
-from .help_dialogs import DOCUMENTS, MarkdownDialog, about_text, document_text, shortcuts_text, window_actions
+from .help_dialogs import DOCUMENTS, MarkdownDialog, about_text, document_text, shortcuts_text
 from .irregularity_editor import IrregularityEditor
 from .log_panel import LogPanel
 from .model_view import ModelView
@@ -245,7 +245,7 @@ class MainWindow(QMainWindow):
             self._action(help_menu, title, lambda t=title, r=relative: self.show_help(t, document_text(r)),
                          QKeySequence.HelpContents if k == 0 else None)
         self._action(help_menu, "&Keyboard shortcuts",
-                     lambda: self.show_help("Keyboard shortcuts", shortcuts_text(window_actions(self))))
+                     lambda: self.show_help("Keyboard shortcuts", shortcuts_text(self.findChildren(QAction))))
         help_menu.addSeparator()
         self._action(help_menu, "&About vtsi", lambda: self.show_help("About vtsi", about_text()))
 
