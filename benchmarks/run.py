@@ -71,15 +71,16 @@ TARGETS = dict(paper_total_s=0.5, paper_total_stretch_s=0.2, wheels_ratio_128_to
 
 # ---- timing ----------------------------------------------------------------------------------------
 
-def timed_run(analysis: Analysis, profile: cProfile.Profile | None = None) -> dict:
-    """Drive ``run(analysis)`` to the end.
+def timed_run(analysis: Analysis, profile: cProfile.Profile | None = None, compiled_steps: bool | None = None) -> dict:
+    """Drive ``run(analysis, compiled_steps)`` to the end (``compiled_steps``: see
+    :func:`solver.integrator.run`; None: as a user's run chooses, by its length).
 
     setup = time to the first yielded Progress, step 0 (compile, static stage, factorisations,
     track flexibility); stepping = every step; finish = building the Results after the last
     step. step = stepping / steps.
     """
     t0 = time.perf_counter()
-    gen = run(analysis)
+    gen = run(analysis, compiled_steps)
     next(gen)
     t1 = time.perf_counter()
     if profile is not None:
@@ -101,9 +102,12 @@ def timed_run(analysis: Analysis, profile: cProfile.Profile | None = None) -> di
                 step_ms=1e3 * stepping / max(n, 1), results=results)
 
 
-def best_of(analysis: Analysis, repeat: int) -> dict:
-    """Best (smallest total) of ``repeat`` runs; also the best setup and step time seen."""
-    runs = [timed_run(analysis) for _ in range(repeat)]
+def best_of(analysis: Analysis, repeat: int, compiled_steps: bool | None = None) -> dict:
+    """Best (smallest total) of ``repeat`` runs; also the best setup and step time seen. With
+    ``compiled_steps`` True, one run first loads the kernels (not counted: a process pays it once)."""
+    if compiled_steps:
+        timed_run(analysis, compiled_steps=True)
+    runs = [timed_run(analysis, compiled_steps=compiled_steps) for _ in range(repeat)]
     best = dict(min(runs, key=lambda r: r["total_s"]))
     best["best_setup_s"] = min(r["setup_s"] for r in runs)
     best["best_step_ms"] = min(r["step_ms"] for r in runs)
@@ -142,10 +146,10 @@ def paper_checks(case: models.Case, res) -> dict:
     )
 
 
-def case_paper(repeat: int) -> dict:
+def case_paper(repeat: int, compiled_steps: bool | None = None) -> dict:
     case = models.paper_example()
     an = Analysis(case.structure, case.train, case.track, **case.kwargs)
-    r = best_of(an, repeat)
+    r = best_of(an, repeat, compiled_steps)
     info = {k: v for k, v in case.info.items() if k != "f_modes_hz"}
     info["f_modes_hz"] = [round(f, 3) for f in case.info["f_modes_hz"]]
     return dict(info=info, timing=public(r), checks=paper_checks(case, r["results"]))
@@ -184,13 +188,14 @@ def case_dofs(sizes, steps, repeat, profile_largest=False) -> tuple[list[dict], 
     return out, prof
 
 
-def case_wheels(counts, steps, repeat, profile_largest=False) -> tuple[list[dict], cProfile.Profile | None]:
+def case_wheels(counts, steps, repeat, profile_largest=False,
+                compiled_steps: bool | None = None) -> tuple[list[dict], cProfile.Profile | None]:
     bridge = models.wheel_bridge()
     out, prof = [], None
     for k, nw in enumerate(counts):
         case = models.train_with_wheels(nw, steps=steps, bridge=bridge)
         an = Analysis(case.structure, case.train, case.track, **case.kwargs)
-        r = best_of(an, repeat)
+        r = best_of(an, repeat, compiled_steps)
         if profile_largest and k == len(counts) - 1:  # an extra run, so the timings above are not profiled
             prof = cProfile.Profile()
             timed_run(an, prof)

@@ -355,11 +355,12 @@ def measure_opensees(args, sizes, repeat: int) -> dict:
         an = Analysis(asm, train, Track(tuple(members)), speed=SPEED, dt=DT, start=start, duration=duration,
                       output_joints=(mid,), tail=0.5, f_interest=1.0 / (4 * DT), scheme="energy-conserving",
                       interpolation="hermite")
-        r = bench.best_of(an, repeat)
+        r = bench.best_of(an, repeat, compiled_steps=True)
+        python = bench.best_of(an, repeat, compiled_steps=False)
         res = r["results"]
         w = res.joint_history(mid, "uz")
         ours = dict(n_dof=asm.n, setup_s=r["best_setup_s"], step_ms=r["best_step_ms"], n_steps=r["n_steps"],
-                    peak_m=float(-(w - w[0]).min()))
+                    peak_m=float(-(w - w[0]).min()), python_step_ms=python["best_step_ms"])
         mid_x = float(asm.joint_coords[mid][0])
         os_run = in_child("opensees", dict(
             n_members=n_members, spans=list(SPANS), E=C50_60["E"], A=sec["A"], I=sec["Iy"],
@@ -372,6 +373,7 @@ def measure_opensees(args, sizes, repeat: int) -> dict:
         agree = abs(ours["peak_m"] - os_run["peak_m"]) / abs(os_run["peak_m"])
         out["sizes"].append(dict(size=size, h_m=h, ours=ours, opensees=os_run, peak_rel_diff=agree,
                                  ratio=ours["step_ms"] / os_run["step_ms"],
+                                 python_ratio=ours["python_step_ms"] / os_run["step_ms"],
                                  ratio_to_floor=ours["step_ms"] / os_run["floor_step_ms"]))
         print(f"  OpenSees check, {asm.n} DOFs: peak midspan deflection ours {1e3 * ours['peak_m']:.5f} mm, "
               f"OpenSeesPy {1e3 * os_run['peak_m']:.5f} mm, relative difference {agree:.1e} "
@@ -393,14 +395,18 @@ def _row(key: str, figure: str, value, unit: str, display: str, model: str, pass
 
 
 def row_paper(quick: bool) -> dict:
+    """The paper example as a run of its length steps (in Python: 687 steps do not repay loading the
+    compiled kernels), and stepped in compiled blocks in a process that has them loaded (a sweep, or
+    any run of COMPILED_STEPS_FROM steps or more)."""
     repeat = 1 if quick else 3
-    p = bench.case_paper(repeat)
-    t, i = p["timing"], p["info"]
+    p, c = bench.case_paper(repeat), bench.case_paper(repeat, compiled_steps=True)
+    t, i, tc = p["timing"], p["info"], c["timing"]
     return _row("paper", "paper example, total solve", t["total_s"], "s",
                 f"{t['total_s']:.3f} s (set-up {t['best_setup_s']:.3f} s + stepping {t['stepping_s']:.3f} s, "
-                f"{t['best_step_ms']:.3f} ms/step)",
+                f"{t['best_step_ms']:.3f} ms/step); compiled steps {tc['total_s']:.3f} s "
+                f"({tc['best_step_ms']:.3f} ms/step)",
                 f"{i.get('n_dof')} DOF, {i.get('n_wheels', 8)} wheels, {t['n_steps']} steps, best of {repeat}",
-                timing=t, info=i)
+                timing=t, compiled_timing=tc, info=i)
 
 
 def rows_girder(quick: bool, only: set) -> list[dict]:
@@ -433,15 +439,22 @@ def rows_girder(quick: bool, only: set) -> list[dict]:
 
 
 def row_wheels(quick: bool) -> dict:
+    """Per step with 128 (or 32, quick) wheels against 8 on the 1 km viaduct, stepped in compiled blocks
+    (its runs at line speed take ≈ 6 000 steps of 2 ms: COMPILED_STEPS_FROM and more) and, for
+    comparison, in Python."""
     counts, steps, repeat = ((8, 32), 30, 1) if quick else ((8, 128), 150, 3)
-    w, _ = bench.case_wheels(counts, steps, repeat)
+    w, _ = bench.case_wheels(counts, steps, repeat, compiled_steps=True)
+    p, _ = bench.case_wheels(counts, steps, repeat, compiled_steps=False)
     lo, hi = w[0]["timing"]["best_step_ms"], w[-1]["timing"]["best_step_ms"]
+    plo, phi = p[0]["timing"]["best_step_ms"], p[-1]["timing"]["best_step_ms"]
     i = w[-1]["info"]
     return _row("wheels", f"per step, {counts[-1]} wheels / 8 wheels", hi / lo, "×",
-                f"{hi / lo:.2f}× ({hi:.2f} / {lo:.2f} ms)",
+                f"{hi / lo:.2f}× ({hi:.2f} / {lo:.2f} ms; stepped in Python {phi / plo:.2f}×, "
+                f"{phi:.2f} / {plo:.2f} ms)",
                 f"1 km viaduct, {i['n_dof']} DOF, {counts[0]} and {counts[-1]} wheels ({i['n_cars']} ICE3 coaches), "
-                f"{steps} steps, best of {repeat}", per_step_ms={str(c): r["timing"]["best_step_ms"]
-                                                             for c, r in zip(counts, w)})
+                f"{steps} steps, best of {repeat}, compiled steps",
+                per_step_ms={str(c): r["timing"]["best_step_ms"] for c, r in zip(counts, w)},
+                python_per_step_ms={str(c): r["timing"]["best_step_ms"] for c, r in zip(counts, p)})
 
 
 def sweep_project(n_coaches: int):
@@ -506,13 +519,14 @@ def row_opensees(args, quick: bool) -> dict:
     text = " / ".join(f"{s['ratio']:.2f}×" for s in good) + \
         f" at {' / '.join(str(s['ours']['n_dof']) for s in good)} DOF (peaks differ by " + \
         ", ".join(f"{s['peak_rel_diff']:.0e}" for s in good) + " relative; against OpenSees without the " + \
-        "moving loads " + " / ".join(f"{s['ratio_to_floor']:.2f}×" for s in good) + ")"
+        "moving loads " + " / ".join(f"{s['ratio_to_floor']:.2f}×" for s in good) + "; stepped in Python " + \
+        " / ".join(f"{s['python_ratio']:.2f}×" for s in good) + ")"
     if not agree:
         text += ": the peaks do not agree to 0.01 %, the timing means little"
     n = good[0]["ours"]["n_steps"] if good else 0
     return _row("opensees", "per step vs OpenSeesPy, same beam and loads", max(ratios) if ratios else None, "×",
                 text, f"planar 2 × 150 m beam (fine_mesh.py), 8 moving 150 kN axles, 200 km/h, {n} steps; ours "
-                f"energy-conserving + Hermite track basis, OpenSeesPy {m['opensees']} Newmark ¼ ½, BandSPD",
+                f"energy-conserving + Hermite track basis, compiled steps, OpenSeesPy {m['opensees']} Newmark ¼ ½, BandSPD",
                 passed=(agree and bool(ratios) and max(ratios) <= GOALS["opensees"]), detail=m)
 
 

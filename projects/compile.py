@@ -392,17 +392,18 @@ def solver_problems(error: SolverError, compiled: Compiled) -> list[Problem]:
     return problems_of(error, ids, ("analyses", compiled.analysis_id, None))
 
 
-def run_compiled(compiled: Compiled) -> Generator[Progress, None, tuple]:
+def run_compiled(compiled: Compiled, compiled_steps: bool | None = None) -> Generator[Progress, None, tuple]:
     """Run an analysis compiled by :func:`compile_analysis`: yields :class:`solver.Progress` (step 0
     after the set-up, then every step) and returns ``(compiled, results)``.
 
     For callers that compile first and run later (the GUI compiles on its own thread, then runs this
     in a worker). Solver errors during the run (a mechanism found by the static stage, a train not
     held by its wheels, a diverging run) are raised as :class:`ProjectError` naming the entities.
-    Stop iterating, or ``close()`` the generator, to cancel.
+    Stop iterating, or ``close()`` the generator, to cancel. ``compiled_steps``: as
+    :func:`solver.integrator.run` (None: by the run's length).
     """
     try:
-        results = yield from integrator.run(compiled.analysis)
+        results = yield from integrator.run(compiled.analysis, compiled_steps)
     except SolverError as e:
         raise ProjectError(solver_problems(e, compiled), f"analysis '{compiled.analysis_id}' failed") from None
     except (ArithmeticError, MemoryError) as e:

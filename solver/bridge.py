@@ -118,6 +118,7 @@ class Factorised:
 
     #: The factor's triangles (:class:`~solver.triangular.TriangularFactor`) when the solves run over them, else None.
     triangles = None
+    _lu = _copied = None  # the sparse factor; its triangles copied for the step kernels
 
     def __init__(self, A, what: str):
         try:
@@ -130,11 +131,22 @@ class Factorised:
                         lu = mmd
                 self.triangles = self._triangular(lu, A) if A.shape[0] >= compiled.COMPILED_FROM else None
                 self.solve = lu.solve if self.triangles is None else self.triangles.solve
+                self._lu = lu if self.triangles is None else None  # else not kept: the triangles hold it
             else:
                 cho = la.cho_factor(np.asarray(A))
                 self.solve = lambda b: la.cho_solve(cho, b)
         except (RuntimeError, la.LinAlgError) as exc:
             raise SolverError(f"{what} is singular or not positive definite: {exc}") from exc
+
+    def triangular(self):
+        """The factor's triangles (:class:`~solver.triangular.TriangularFactor`, without the elimination
+        tree; made on first call, then kept) for the compiled step kernels (:mod:`solver.step_kernels`);
+        None for a dense (modal) matrix or a pivoted factor."""
+        if self.triangles is not None:
+            return self.triangles
+        if self._copied is None and self._lu is not None:
+            self._copied = self._triangular(self._lu)
+        return self._copied
 
     @staticmethod
     def _triangular(lu, A=None):
@@ -199,12 +211,17 @@ class BridgeSystem:
         once, and one sparse product over both is faster than two (44 → 32 µs on the paper example)."""
         if self.stiffness_force is not None:
             return getattr(self, name) @ a + scale * self.internal_force(x)
+        return self.pair_operator(name, scale) @ np.concatenate([a, x])
+
+    def pair_operator(self, name: str, scale: float):
+        """The stacked [A, scale·K] (N × 2N; CSR for a full model, dense modal) of :meth:`pair_product`,
+        built on first use and kept per (name, scale)."""
         op = self._pairs.get((name, scale))
         if op is None:
             A, K = getattr(self, name), scale * self.K
             op = sp.hstack([A, K]).tocsr() if sp.issparse(A) else np.hstack([A, K])
             self._pairs[(name, scale)] = op
-        return op @ np.concatenate([a, x])
+        return op
 
     def momentum_predictor(self, v: np.ndarray, x: np.ndarray, h: float) -> np.ndarray:
         """M v − h K x, the bridge predictor's right-hand side without loads (h = Δt/2)."""

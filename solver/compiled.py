@@ -20,6 +20,13 @@ import sys
 #: DOF and solve: from 3·10⁴ DOFs a run of a few hundred steps gains more than that. Read it at call
 #: time (tests move it).
 COMPILED_FROM = 30_000
+#: Runs of this many time steps or more step in blocks of compiled steps (:mod:`solver.step_kernels`)
+#: when their model allows it (bilateral contact, a full bridge model storing its whole track
+#: flexibility); callers that run many cases (a sweep) may ask for it on shorter runs. A step of a
+#: small model costs ≈ 0.2 ms in Python and ≈ 0.02–0.05 ms compiled (the paper example), against the
+#: ≈ 0.8 s of importing numba and loading the kernels once per process: repaid from a few thousand
+#: steps. Read at call time (tests move it).
+COMPILED_STEPS_FROM = 5_000
 
 
 def cache_dir() -> str:

@@ -100,6 +100,15 @@ class _Moving:
         idx, val = self.tracks.weights(self.track, s)
         return s, idx, val
 
+    def weights_at(self, t) -> tuple[np.ndarray, np.ndarray]:
+        """Basis indices (int64) and values of the points at times t (s): two (len(t), n, 4) arrays."""
+        return self._weights(self.s(t))
+
+    def _weights(self, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        idx, val = self.tracks.weights(np.tile(self.track, s.shape[0]), s.ravel())
+        shape = s.shape + (4,)
+        return idx.astype(np.int64, copy=False).reshape(shape), val.reshape(shape)
+
     def steps(self, n0: int, n1: int, dt: float, rho: Callable):
         """Wheel kinematics of steps n0 … n1−1, evaluated in one vectorised call.
 
@@ -107,11 +116,10 @@ class _Moving:
         t_{n+½}), each with a leading axis of n1 − n0 steps.
         """
         k = np.arange(n0, n1)
-        s1, sh = self.s(dt * (k + 1.0)), self.s(dt * (k + 0.5))
-        idx, val = self.tracks.weights(np.tile(self.track, 2 * len(k)), np.concatenate([s1.ravel(), sh.ravel()]))
-        shape = (2, len(k), self.x.size, 4)
-        idx, val = idx.reshape(shape), val.reshape(shape)
-        return rho(s1), idx[0], val[0], idx[1], val[1]
+        s = self.s(dt * np.concatenate([k + 1.0, k + 0.5]))
+        idx, val = self._weights(s)
+        m = len(k)
+        return rho(s[:m]), idx[:m], val[:m], idx[m:], val[m:]
 
 
 #: No wheel landed in this step (unilateral contact).
@@ -504,12 +512,95 @@ def _static_reactions(model: _Coupled, u: np.ndarray, lam: np.ndarray) -> np.nda
     return reactions
 
 
-def run(analysis: Analysis) -> Generator[Progress, None, Results]:
+def _kernel_factor(model: _Coupled, A: Factorised, solves, flex, compiled_steps: bool | None):
+    """The factor's triangles for the compiled step kernels (:mod:`solver.step_kernels`), or None to step
+    in Python: ``compiled_steps`` False, or None and fewer steps than
+    :data:`solver.compiled.COMPILED_STEPS_FROM`; or a model the kernels do not cover — unilateral
+    contact, a modal bridge, K x from member deformations, one solve a step (``solves`` not
+    :class:`~solver.step_solves.TwoSolves`), a track flexibility stored on demand, a pivoted factor."""
+    from . import compiled
+    from .step_solves import TwoSolves
+
+    if compiled_steps is False or (compiled_steps is None and model.n_steps < compiled.COMPILED_STEPS_FROM):
+        return None
+    system = model.system
+    if model.analysis.contact != "bilateral" or system.Phi is not None or system.stiffness_force is not None:
+        return None
+    if model.train.n_wheels and not (isinstance(solves, TwoSolves) and flex.keeps_all):
+        return None
+    return A.triangular()
+
+
+def _kernel_operands(model: _Coupled, factor, op, base: np.ndarray, c_ref: np.ndarray) -> tuple:
+    """The bridge's operands of a step kernel: ``base`` (N,), the stacked operator ``op`` (N × 2N) as CSR
+    arrays, the factor's triangles, Gx as CSR arrays, c_ref (see :func:`solver.step_kernels.alpha_steps`)."""
+    return (np.ascontiguousarray(base, dtype=float), *_csr_arrays(op), factor.perm, *factor.l, *factor.u,
+            factor.d_inv, *_csr_arrays(model.Gx), np.ascontiguousarray(c_ref, dtype=float))
+
+
+def _csr_arrays(A) -> tuple:
+    """(indptr, indices, data) of A as CSR, int32 indices (the kernels' operands)."""
+    A = sp.csr_matrix(A)
+    return A.indptr.astype(np.int32), A.indices.astype(np.int32), np.ascontiguousarray(A.data, dtype=float)
+
+
+def _kernel_train(load, predictor, wd, Mt_inv_w, S_t, scale) -> tuple:
+    """A step kernel's train operands: the load term (nd,), the predictor's operator and M⁻¹Eᵀ as CSR
+    (block-diagonal by car: sparse), the wheel DOFs, S_t, the scheme's scale (kk or h)."""
+    return (np.ascontiguousarray(load, dtype=float), *_csr_arrays(predictor), np.array(wd, dtype=np.int64),
+            *_csr_arrays(Mt_inv_w), np.ascontiguousarray(S_t, dtype=float), scale)
+
+
+def _no_wheels(count: int) -> tuple:
+    """A step kernel's wheel kinematics (ρ, basis indices and values at t_{n+1}) for a run without wheels."""
+    return np.zeros((count, 0)), np.zeros((count, 0, 4), dtype=np.int64), np.zeros((count, 0, 4))
+
+
+def _no_store(n_basis: int) -> tuple:
+    """A step kernel's track flexibility store and slots for a run without wheels (never read)."""
+    return np.zeros((1, n_basis)), np.zeros(n_basis, dtype=np.int64)
+
+
+def _compiled_loop(model: _Coupled, rec: Recorder, step_block: Callable, half: bool):
+    """Step the run in blocks of compiled steps; yields :class:`Progress` after each step of a block.
+
+    A block is at most KINEMATICS_BLOCK steps and ends where the recorder's buffer fills. For each,
+    the wheels' kinematics (with those at t_{n+½} when ``half``) and the axles' basis weights at
+    t_{n+1} are evaluated here, then ``step_block(wheels, axles, outputs, status)`` runs the kernel
+    (outputs: :meth:`Recorder.block`; ``status`` (2,) int64: steps done, 0 or the divergence code)."""
+    dt, n_steps, nb = model.analysis.dt, model.n_steps, model.basis.n_basis
+    status = np.zeros(2, dtype=np.int64)
+    loads = np.array(model.train.force_loads, dtype=float)  # a writable copy: numba types read-only arrays apart
+    n = 0
+    while n < n_steps:
+        count = min(KINEMATICS_BLOCK, rec.room(n), n_steps - n)
+        if model.train.n_wheels:
+            kin = model.wheels.steps(n, n + count, dt, model.rho)
+            wheels = tuple(np.ascontiguousarray(q) for q in (kin if half else kin[:3]))
+        else:
+            wheels = _no_wheels(count)
+            wheels = wheels + wheels[1:] if half else wheels
+        axles = (*model.axles.weights_at(dt * np.arange(n + 1.0, n + count + 1.0)), loads)
+        step_block(wheels, tuple(np.ascontiguousarray(q) for q in axles), rec.block(n, count), status)
+        if status[1]:
+            k = n + int(status[0])
+            what = "contact forces" if status[1] == 1 else "bridge velocities"
+            raise SolverError(f"run diverged at step {k + 1} (t = {(k + 1) * dt:.4f} s): {what} are not finite",
+                              entity="analysis", prefix="")
+        rec.block_done(n, count)
+        for k in range(n + 1, n + count + 1):
+            yield Progress(k, n_steps, k * dt)
+        n += count
+
+
+def run(analysis: Analysis, compiled_steps: bool | None = None) -> Generator[Progress, None, Results]:
     """Run one coupled analysis; yields :class:`Progress` (step 0 after set-up, then each step),
     returns :class:`Results`.
 
     Drive it with a ``for`` loop (stop iterating to cancel) or use :func:`solve`.
     Raises ``SolverError`` for bad input or a run that diverges (non-finite numbers).
+    ``compiled_steps``: step in blocks of compiled steps where the model allows (True), never (False),
+    or from :data:`solver.compiled.COMPILED_STEPS_FROM` steps on (None); the results agree to round-off.
     """
     model = _compile(analysis)
     asm, train, system, basis, Gx = analysis.structure, model.train, model.system, model.basis, model.Gx
@@ -531,7 +622,7 @@ def run(analysis: Analysis) -> Generator[Progress, None, Results]:
     )
 
     if analysis.scheme == "generalized-alpha":
-        return (yield from _run_generalized_alpha(model, x_ref, x, u_t, lam0, static_u, static))
+        return (yield from _run_generalized_alpha(model, x_ref, x, u_t, lam0, static_u, static, compiled_steps))
 
     # ---- constant operators, factorised once ---------------------------------
     Mb_bar = Factorised(effective_mass(system, dt), "bridge effective mass M + Δt/2 C + Δt²/4 K")
@@ -553,11 +644,32 @@ def run(analysis: Analysis) -> Generator[Progress, None, Results]:
         load_t = h * (Mt_inv @ train.P)
     hP = h * system.P
 
-    rec = Recorder(model, n_steps, static_u)
+    factor = _kernel_factor(model, Mb_bar, solves if nw else None, flex if nw else None, compiled_steps)
+    rec = Recorder(model, n_steps, static_u, compiled_steps=factor is not None)
     v, v_t = np.zeros(system.n), np.zeros(nd)
     rec.start(x, v, u_t, v_t)
     yield Progress(0, n_steps, 0.0)
     r_axles = model.axle_load_basis(0.0)  # basis-space loads Bᵀ Q of the moving-force axles
+    if factor is not None:
+        from .step_kernels import energy_steps
+
+        bridge = _kernel_operands(model, factor, -system.pair_operator("M", -h), hP, c_ref)
+        if nw:
+            train_ops = _kernel_train(load_t, predictor_t, wd, Mt_inv_w, S_t, h)
+            store = (flex.store, flex.slot)
+        else:
+            store = _no_store(nb)
+            train_ops = _kernel_train(np.zeros(nd), np.zeros((nd, 2 * nd)), (), np.zeros((nd, 0)), np.zeros((0, 0)), h)
+        lam_k, r_lam_k = np.zeros(nw), np.zeros(nb)
+        u_t, v_t, r_axles = (np.array(q, dtype=float) for q in (u_t, v_t, r_axles))
+        x = np.array(x, dtype=float)
+
+        def block(wheels, axles, out, status):
+            energy_steps(x, v, *bridge, *axles, r_axles, u_t, v_t, *train_ops, *wheels, *store, lam_k, r_lam_k, *out,
+                         dt, status)
+
+        yield from _compiled_loop(model, rec, block, half=True)
+        return rec.results(static, model.warnings, system.freq_hz)
     for n in range(n_steps):
         t1, th = (n + 1) * dt, (n + 0.5) * dt
         # predictor — bridge (moving-force axle loads averaged over the step)
@@ -658,7 +770,7 @@ class _AlphaUpdate:
         state[2:] += self.new_op[2:] * dacc
 
 
-def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, static):
+def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, static, compiled_steps=None):
     """Time stepping by the generalised-α method for index-3 constrained systems (Arnold & Brüls 2007).
 
     Equilibrium and the position constraint both hold at t_{n+1} with λ_{n+1} and Lₙ₊₁:
@@ -719,7 +831,8 @@ def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, stati
         rho0 = model.rho(s_start)
     active = np.ones(nw, dtype=bool)  # wheels in contact (unilateral: the LCP's warm start)
     all_in = True  # every wheel in contact after the last step
-    rec = Recorder(model, n_steps, static_u)
+    factor = _kernel_factor(model, M_tilde, solves if nw else None, flex if nw else None, compiled_steps)
+    rec = Recorder(model, n_steps, static_u, compiled_steps=factor is not None)
     alpha = _AlphaUpdate(am, af, beta, gamma, dt)
     # states [x; v; a; ẍ] (4 × n): displacements, velocities, pseudo-accelerations, accelerations
     state = np.zeros((4, system.n))
@@ -734,6 +847,25 @@ def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, stati
     if nw:
         _, iw, ww = model.wheels.at(0.0)
         r_lam = _scatter(iw, ww, lam, nb)
+    if factor is not None:
+        from .step_kernels import alpha_steps
+
+        bridge = _kernel_operands(model, factor, system.pair_operator("C", 1.0), system.P, c_ref)
+        if nw:
+            train_ops = _kernel_train(load_t, forces_t, wd, Mt_inv_w, S_t, kk)
+            store = (flex.store, flex.slot)
+        else:
+            store = _no_store(nb)
+            train_ops = _kernel_train(np.zeros(nd), np.zeros((nd, 2 * nd)), (), np.zeros((nd, 0)), np.zeros((0, 0)), kk)
+        known_op, new_op = alpha.known_op, np.ascontiguousarray(alpha.new_op[:, 0])
+        r_axles, r_lam = np.array(r_axles, dtype=float), np.array(r_lam, dtype=float)
+
+        def block(wheels, axles, out, status):
+            alpha_steps(state, *bridge, known_op, new_op, *axles, r_axles, state_t, *train_ops, *wheels, *store, lam,
+                        r_lam, *out, dt, status)
+
+        yield from _compiled_loop(model, rec, block, half=False)
+        return rec.results(static, model.warnings, system.freq_hz)
     for n in range(n_steps):
         t1, th = (n + 1) * dt, (n + 0.5) * dt
         # predictor — bridge: ẍ* = M̃⁻¹ (Pₙ₊₁ − C ṽ − K x̃), moving-force loads at t_{n+1}
@@ -840,6 +972,8 @@ def drain(gen: Generator, progress: Callable[[Progress], object] | None = None):
             progress(p)
 
 
-def solve(analysis: Analysis, progress: Callable[[Progress], object] | None = None) -> Results:
-    """Run to the end and return the results; ``progress`` is called with each :class:`Progress`."""
-    return drain(run(analysis), progress)
+def solve(analysis: Analysis, progress: Callable[[Progress], object] | None = None,
+          compiled_steps: bool | None = None) -> Results:
+    """Run to the end and return the results; ``progress`` is called with each :class:`Progress`
+    (``compiled_steps``: see :func:`run`)."""
+    return drain(run(analysis, compiled_steps), progress)

@@ -67,9 +67,10 @@ def _used_columns(S) -> np.ndarray:
 class Recorder:
     """Output buffers of one run (see :class:`solver.results.Results` for their meaning)."""
 
-    def __init__(self, model, n_steps: int, static_u: np.ndarray):
+    def __init__(self, model, n_steps: int, static_u: np.ndarray, compiled_steps: bool = False):
         """``model``: the integrator's compiled analysis (its analysis, trains as one consist, track
-        bases, bridge system and moving points)."""
+        bases, bridge system and moving points); ``compiled_steps``: the run steps in compiled blocks
+        (:mod:`solver.step_kernels`, numba loaded): take the compiled envelopes at every size."""
         analysis, basis, system, train = model.analysis, model.basis, model.system, model.train
         asm = analysis.structure
         self.model, self.analysis, self.system, self.n_steps = model, analysis, system, n_steps
@@ -97,13 +98,14 @@ class Recorder:
         # v → [joint v; C_r − h K_r part], a → [joint a; M_r − h C_r + h² K_r part (; envelope rows)]
         # (h = Δt/2): the reactions at t_{n+½} use the step means ū = u₁ − h v̄, v̄ = v₁ − h a, as the
         # equations of motion do, R = K_r ū + C_r v̄ + M_r a + G_rᵀ (track loads) − P_r. large: a full
-        # model of COMPILED_FROM generalised coordinates or more (read now: tests move it) takes the
+        # model of COMPILED_FROM generalised coordinates or more (read now: tests move it), or stepped by
+        # the compiled kernels, takes the
         # envelopes with the compiled SortedEnvelope from the block itself, and the operators are
         # cut to the columns they use (S[:, c] keeps each row's order of entries: the same sums),
         # so that only those columns of the block are copied.
         h = 0.5 * analysis.dt
         K_r, C_r, M_r = (system.project(A) for A in (asm.K_r, asm.C_r, asm.M_r))
-        self.large = system.Phi is None and system.n >= compiled.COMPILED_FROM
+        self.large = system.Phi is None and (compiled_steps or system.n >= compiled.COMPILED_FROM)
         envelope_rows = [] if self.large else [self.T_all]
         parts = ([T_out, system.project(member_rows @ T), K_r] + envelope_rows, [T_out, C_r - h * K_r],
                  [T_out, M_r - h * C_r + h * h * K_r] + envelope_rows)
@@ -155,6 +157,33 @@ class Recorder:
         self.vehicle_u[n + 1], self.vehicle_v[n + 1] = u_t, v_t
         if k + 1 == len(self._x):
             self._flush(k + 1)
+
+    def room(self, n: int) -> int:
+        """Steps from step n on that the bridge buffers hold before the next flush."""
+        return len(self._x) - (n - self._first)
+
+    def block(self, n0: int, count: int) -> tuple:
+        """Rows a compiled block of steps n0 … n0 + count − 1 writes (at most :meth:`room` steps): the
+        buffers of the bridge's x, v, a and the track load, the train's u, v (t_{n+1}), λ and the train's
+        accelerations (t_{n+½}), as :meth:`step` and :meth:`contact` store them. Call :meth:`block_done`
+        after writing them."""
+        k = slice(n0 - self._first, n0 - self._first + count)
+        after, half = slice(n0 + 1, n0 + 1 + count), slice(n0, n0 + count)
+        return (self._x[k], self._v[k], self._a[k], self._load[k], self.vehicle_u[after], self.vehicle_v[after],
+                self.lam[half], self.vehicle_a[half])
+
+    def block_done(self, n0: int, count: int) -> None:
+        """The rows of :meth:`block` are written: record contact tension (bilateral contact, as
+        :meth:`contact`) and flush the buffers if full."""
+        lam = self.lam[n0:n0 + count]
+        negative = lam < 0.0
+        for i in np.flatnonzero(negative.any(axis=0)):
+            rows = np.flatnonzero(negative[:, i])
+            t_half = (n0 + rows[0] + 0.5) * self.analysis.dt
+            first = self.tension.setdefault(int(i), [t_half, float(lam[rows[0], i]), 0])  # time, λ, count
+            first[2] += rows.size
+        if n0 + count - self._first == len(self._x):
+            self._flush(len(self._x))
 
     def _flush(self, count: int) -> None:
         """Outputs of the buffered steps first … first + count − 1: one sparse × dense-block product per

@@ -44,7 +44,7 @@ _TRIANGLE = "int32[::1], int32[::1], float64[::1]"
 
 
 @compiled(f"void(int32[::1], {_TRIANGLE}, float64[::1], float64[::1])")
-def _forward(perm, lp, li, lx, b, y):  # pragma: no cover - compiled
+def forward_substitute(perm, lp, li, lx, b, y):  # pragma: no cover - compiled
     """y = L⁻¹ Pr b for one vector b (n,): the forward half of a solve (zeros of y are skipped)."""
     n = b.shape[0]
     for i in range(n):
@@ -57,7 +57,7 @@ def _forward(perm, lp, li, lx, b, y):  # pragma: no cover - compiled
 
 
 @compiled(f"void(int32[::1], {_TRIANGLE}, float64[::1], float64[::1], float64[::1])")
-def _backward(perm, up, ui, ux, d_inv, y, x):  # pragma: no cover - compiled
+def backward_substitute(perm, up, ui, ux, d_inv, y, x):  # pragma: no cover - compiled
     """x = Pc U⁻¹ y for one vector y (n,), which is overwritten: the backward half of a solve."""
     n = y.shape[0]
     for c in range(n):
@@ -72,8 +72,8 @@ def _backward(perm, up, ui, ux, d_inv, y, x):  # pragma: no cover - compiled
 
 @compiled(f"void({_FACTOR}, float64[:, ::1], float64[:, ::1])")
 def _solve_block(perm, lp, li, lx, up, ui, ux, d_inv, b, x):  # pragma: no cover - compiled
-    """X = A⁻¹ B for a block B (n, k), C order, as :func:`_forward` then :func:`_backward`, all
-    columns in one pass."""
+    """X = A⁻¹ B for a block B (n, k), C order, as :func:`forward_substitute` then
+    :func:`backward_substitute`, all columns in one pass."""
     n, k = b.shape
     y = np.empty((n, k))
     for i in range(n):
@@ -279,13 +279,13 @@ class TriangularFactor:
     def forward(self, b: np.ndarray) -> np.ndarray:
         """y = L⁻¹ Pr b (b (n,)), a new array: the first half of :meth:`solve`."""
         y = np.empty(b.shape[0])
-        _forward(self.perm, *self.l, np.ascontiguousarray(b, dtype=float), y)
+        forward_substitute(self.perm, *self.l, np.ascontiguousarray(b, dtype=float), y)
         return y
 
     def backward(self, y: np.ndarray) -> np.ndarray:
         """A⁻¹ b = Pc U⁻¹ y from y = :meth:`forward` (b), as a new array; ``y`` is overwritten."""
         x = np.empty(y.shape[0])
-        _backward(self.perm, *self.u, self.d_inv, y, x)
+        backward_substitute(self.perm, *self.u, self.d_inv, y, x)
         return x
 
 

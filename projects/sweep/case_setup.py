@@ -159,12 +159,13 @@ def moving_forces_only(project: Project, train_id: str) -> bool:
                               for c in cars)
 
 
-def compile_case(project: Project, analysis_id: str, train_id: str):
+def compile_case(project: Project, analysis_id: str, train_id: str, validated: bool = False):
     """The analysis compiled with this train (a project train, or a library train put in the
-    place of the analysis's own train)."""
+    place of the analysis's own train); ``validated``: the project is known to pass
+    :func:`projects.validation.check` (not checked again)."""
     from ..compile import compile_analysis, run_labels, run_names
 
-    compiled = compile_analysis(project, analysis_id)
+    compiled = compile_analysis(project, analysis_id, problems=[] if validated else None)
     if train_id in project.ids("trains") or train_id not in LIBRARY_TRAINS:
         return compiled
     train = library_train(train_id)

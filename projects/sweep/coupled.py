@@ -58,7 +58,7 @@ def static_reference(project, compiled, deck, train_id: str) -> tuple[float, str
 
 def run_case(project_json_text: str, analysis_id: str, train_id: str, speed: float,
              f_cut: float | None = None, static: tuple | None = None, setup: CaseSetup | None = None,
-             progress=None) -> CaseResult:
+             compiled_steps: bool | None = None, validated: bool = False, progress=None) -> CaseResult:
     """Compile the analysis with this train and speed (m/s), run it to the end, and reduce it to a
     :class:`CaseResult`. Takes the project as JSON text so it ships to worker processes. ``f_cut``
     (Hz): the EN frequency limit the deck accelerations are low-passed at (:mod:`projects.sweep.en`);
@@ -66,14 +66,18 @@ def run_case(project_json_text: str, analysis_id: str, train_id: str, speed: flo
     reference (static deck displacement m, joint id) for the DAF; None: computed here
     (:func:`static_displacements`; :func:`projects.sweep.run_sweep` computes it once per train).
     ``setup``: the case's bridge variant and EN damping (:class:`~projects.sweep.case_setup.CaseSetup`;
-    None: the analysis as it is). ``progress``: called with each :class:`solver.Progress` of the
+    None: the analysis as it is). ``compiled_steps``: as :func:`solver.integrator.run` (None: by the
+    run's length; a sweep asks for them when its cases repay loading the kernels,
+    :func:`projects.sweep.executors.compiled_steps`). ``validated``: the project text has passed
+    :func:`projects.validation.check` (the sweep checks it once; the case's speed, train and variant
+    come from its checked rows), so the case's compile does not check it again. ``progress``: called with each :class:`solver.Progress` of the
     run (step 0 after the set-up, then every step; in this process only). Raises
     :class:`ProjectError` (picklable) when the case cannot be compiled or run."""
     start = time.perf_counter()
     setup = setup or CaseSetup()
     project = case_project(project_json_text, analysis_id, train_id, speed, setup)
     aid = analysis_row(project, analysis_id)["id"]
-    compiled = compile_case(project, aid, train_id)
+    compiled = compile_case(project, aid, train_id, validated)
     deck = deck_joints(project, compiled)
     sections, names = sweep_sections(project, compiled)
     compiled = with_section_outputs(with_deck_outputs(compiled, deck), sections)
@@ -86,7 +90,7 @@ def run_case(project_json_text: str, analysis_id: str, train_id: str, speed: flo
 
     from ..compile import run_compiled
 
-    _, results = drain(run_compiled(compiled), progress)
+    _, results = drain(run_compiled(compiled, compiled_steps), progress)
     case = RunCase(results, np.asarray(deck, dtype=int), f_cut, static_measure(compiled, static_ref),
                    *setup.damping_ratios, effects=run_effects(project_json_text, aid, train_id, setup.variant),
                    annex_c=annex_c_of(project, project_json_text, aid, train_id, speed, setup.variant))

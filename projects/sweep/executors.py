@@ -107,17 +107,19 @@ class _Finished:
         return ProjectError([Problem("analysis", self.aid, "sweep", what, "analyses")], "the sweep failed")
 
 
-def _serial(text, aid, jobs, finished, cancel, on_step):
+def _serial(text, aid, jobs, options, finished, cancel, on_step):
     """``jobs``: per case, the arguments of :func:`run_case` after the project text and analysis id;
-    ``on_step(index, fraction)``: each step of the case running (None: not reported)."""
+    ``options``: its keyword arguments, the same for every case; ``on_step(index, fraction)``: each
+    step of the case running (None: not reported)."""
     for k, job in enumerate(jobs):
         if _cancelled(cancel):
             break
         steps = None if on_step is None else (lambda p, k=k: on_step(k, p.fraction))
-        finished.take(k, lambda job=job, steps=steps: run_case(text, aid, *job, progress=steps))
+        finished.take(k, lambda job=job, steps=steps: run_case(text, aid, *job, **options,
+                                                                         progress=steps))
 
 
-def _pool(text, aid, jobs, workers, finished, cancel):
+def _pool(text, aid, jobs, options, workers, finished, cancel):
     import multiprocessing
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
@@ -126,7 +128,7 @@ def _pool(text, aid, jobs, workers, finished, cancel):
     executor = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
                                    initializer=_init_worker)
     try:
-        futures = {executor.submit(run_case, text, aid, *job): k for k, job in enumerate(jobs)}
+        futures = {executor.submit(run_case, text, aid, *job, **options): k for k, job in enumerate(jobs)}
         pending = set(futures)
         while pending:
             if _cancelled(cancel):
@@ -141,7 +143,7 @@ def _pool(text, aid, jobs, workers, finished, cancel):
         env.__exit__(None, None, None)
 
 
-def _dask(text, aid, jobs, scheduler, finished, cancel):
+def _dask(text, aid, jobs, options, scheduler, finished, cancel):
     try:
         import distributed
     except ImportError:
@@ -150,7 +152,7 @@ def _dask(text, aid, jobs, scheduler, finished, cancel):
     own = not isinstance(scheduler, distributed.Client)
     client = distributed.Client(scheduler) if own else scheduler
     try:
-        futures = [client.submit(run_case, text, aid, *job, pure=False) for job in jobs]
+        futures = [client.submit(run_case, text, aid, *job, **options, pure=False) for job in jobs]
         index = {f.key: k for k, f in enumerate(futures)}
         pending = set(futures)
         ac = distributed.as_completed(futures)
@@ -183,6 +185,23 @@ def _en_damping_error(aid: str, why: str) -> ProjectError:
     return ProjectError([Problem("analysis", aid, "sweep", f"damping: 'EN 1991-2' on a full model needs n₀ and "
                                  f"the EN frequency limit for its Rayleigh damping: {why}; accepted: a bridge with a "
                                  "vertical mode, or damping 'analysis'", "analyses")], "the sweep cannot be run")
+
+
+def compiled_steps(analysis, speeds, per_process: int) -> bool:
+    """Whether a process that runs ``per_process`` coupled cases of ``analysis`` repays loading the
+    compiled step kernels (:data:`solver.compiled.COMPILED_STEPS_FROM` steps in all; estimated from the
+    steps of one case at the median of ``speeds``, m/s). The results agree with the Python steps to
+    round-off either way."""
+    import dataclasses
+    import statistics
+
+    from solver import compiled
+    from solver.integrator import plan
+
+    if not speeds:
+        return False
+    steps = plan(dataclasses.replace(analysis, speed=statistics.median(speeds))).n_steps
+    return steps * per_process >= compiled.COMPILED_STEPS_FROM
 
 
 def run_sweep(project: Project, analysis_id=None, workers: int | None = None, scheduler=None, progress=None,
@@ -276,16 +295,18 @@ def run_sweep(project: Project, analysis_id=None, workers: int | None = None, sc
                     finished.add(mine[j], ran[j])
         else:
             by_id = {v.id: v for v in variants}
+            workers = max(1, min(int(workers or os.cpu_count() or 1), n))
+            kernels = compiled_steps(swept.analysis, [c.speed for c in cases], -(-n // workers))
             jobs = [(c.train, c.speed, frequencies[c.variant][0], statics_of[by_id[c.variant].stiffness].get(c.train),
                      setups[(c.variant, c.train)]) for c in cases]
+            options = dict(compiled_steps=kernels, validated=True)  # the project was checked above
             if scheduler is not None:
-                _dask(text, aid, jobs, scheduler, finished, cancel)
+                _dask(text, aid, jobs, options, scheduler, finished, cancel)
             else:
-                workers = max(1, min(int(workers or os.cpu_count() or 1), n))
                 if workers == 1:
-                    _serial(text, aid, jobs, finished, cancel, on_step)
+                    _serial(text, aid, jobs, options, finished, cancel, on_step)
                 else:
-                    _pool(text, aid, jobs, workers, finished, cancel)
+                    _pool(text, aid, jobs, options, workers, finished, cancel)
     results = tuple(finished.done[k] for k in sorted(finished.done))
     return SweepResult(aid, results, n, len(results) == n, wall_time=time.perf_counter() - start,
                        method="modal moving-force" if use_fast else "coupled", n0=n0, spacings=spacings,

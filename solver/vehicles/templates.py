@@ -25,6 +25,7 @@ and what is accepted.
 """
 from __future__ import annotations
 
+import functools
 import inspect
 from typing import Callable
 
@@ -77,7 +78,13 @@ def template(function: Callable[..., Vehicle]) -> Callable[..., Vehicle]:
 def template_signature(name: str) -> dict[str, inspect.Parameter]:
     """The keyword arguments of template ``name`` with the defaults it applies: a library car
     (:data:`LIBRARY_CARS`, ``**overrides`` of :func:`pitch_bounce_car`) takes pitch_bounce_car's
-    arguments with the car's own values as defaults."""
+    arguments with the car's own values as defaults. A new dict each call (the signatures are
+    kept: ``inspect.signature`` costs milliseconds, and a sweep compiles every case)."""
+    return dict(_template_signature(name))
+
+
+@functools.lru_cache(maxsize=None)
+def _template_signature(name: str) -> dict[str, inspect.Parameter]:
     params = inspect.signature(TEMPLATES[name]).parameters
     if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values()):
         own = LIBRARY_CARS[name]

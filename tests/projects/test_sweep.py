@@ -397,3 +397,34 @@ def test_a_broken_pool_or_a_worker_exception_names_the_case(sprung, monkeypatch)
     (problem,) = raised.value.problems
     assert f"the case train '{train}' at 72 km/h failed unexpectedly (ZeroDivisionError: float division by " \
            "zero)" in problem.message
+
+
+def test_compiled_step_kernels_give_the_case_numbers_of_python_steps(sprung, monkeypatch):
+    """A case run in compiled blocks of steps (solver/step_kernels.py) gives every metric of the case
+    stepped in Python to 1e-7 relative (or 1e-12 absolute: the steps agree to round-off, see
+    tests/solver/test_step_kernels.py), at the same locations; and the sweep asks for the kernels
+    exactly when one process runs at least COMPILED_STEPS_FROM steps (steps of one case at the
+    median speed × cases per process)."""
+    import dataclasses
+
+    import solver.compiled as compiled
+    import solver.step_kernels as step_kernels
+    from projects.compile import compile_analysis
+    from projects.sweep.executors import compiled_steps
+    from solver.integrator import plan
+
+    calls = []
+    for name in ("alpha_steps", "energy_steps"):
+        real = getattr(step_kernels, name)
+        monkeypatch.setattr(step_kernels, name, lambda *a, real=real: calls.append(1) or real(*a))
+    text, aid, train = json.dumps(sprung.data), sprung.table("analyses")[0]["id"], sprung.table("trains")[0]["id"]
+    python = run_case(text, aid, train, 25.0, compiled_steps=False)
+    ours = run_case(text, aid, train, 25.0, compiled_steps=True, validated=True)
+    assert calls and ours.locations == python.locations and ours.n_steps == python.n_steps
+    for key, value in python.values.items():
+        assert ours.values[key] == pytest.approx(value, rel=1e-7, abs=1e-12, nan_ok=True), key
+    analysis = compile_analysis(sprung).analysis
+    steps = plan(dataclasses.replace(analysis, speed=25.0)).n_steps
+    monkeypatch.setattr(compiled, "COMPILED_STEPS_FROM", 3 * steps)
+    assert compiled_steps(analysis, [20.0, 25.0, 30.0], 3) and not compiled_steps(analysis, [20.0, 25.0, 30.0], 2)
+    assert not compiled_steps(analysis, [], 100)

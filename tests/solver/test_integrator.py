@@ -85,15 +85,17 @@ def test_second_order_convergence_in_time():
     assert abs(slope - 2.0) < 0.1
 
 
-def test_energy_conserved_for_a_standing_vehicle_released_out_of_equilibrium():
+@pytest.mark.parametrize("compiled_steps", [False, True])
+def test_energy_conserved_for_a_standing_vehicle_released_out_of_equilibrium(compiled_steps):
     """Undamped ICE3 coach standing on an undamped beam, released from the undeformed state under
     gravity: with fixed constraints Bauchau's scheme conserves E = ½vᵀMv + ½uᵀKu − Pᵀu exactly, so
-    E stays at its initial value to 1e-9 of the energy exchanged, over 5000 steps."""
+    E stays at its initial value to 1e-9 of the energy exchanged, over 5000 steps — stepped in
+    Python and in compiled blocks (solver/step_kernels.py)."""
     asm, joints, members = ss_beam(n=20, self_weight=True)
     car = ice3_coach(c_p=0.0, c_s=0.0)
     an = Analysis(asm, one_wheel(car), Track(tuple(members)), speed=0.0, dt=1e-3, duration=5.0, start=22.0,
                   track_profile="follows", initial_state="undeformed", record_energy=True, scheme="energy-conserving")
-    res = solve(an)
+    res = solve(an, compiled_steps=compiled_steps)
     assert len(res.t) == 5001
     E_total = res.energy.sum(axis=1)
     scale = res.energy[:, 0].max()
@@ -101,16 +103,17 @@ def test_energy_conserved_for_a_standing_vehicle_released_out_of_equilibrium():
     assert np.abs(E_total - E_total[0]).max() < 1e-9 * scale
 
 
-@pytest.mark.parametrize("speed", [30.0, 100.0])
-def test_moving_force_matches_fryba_series(speed):
+@pytest.mark.parametrize("speed, compiled_steps", [(30.0, False), (100.0, False), (100.0, True)])
+def test_moving_force_matches_fryba_series(speed, compiled_steps):
     """Constant force Q crossing a simply supported beam vs Frýba's undamped modal series (60 modes):
-    peak midspan deflection during the crossing and peak free vibration after it within 0.5 %."""
+    peak midspan deflection during the crossing and peak free vibration after it within 0.5 % (also
+    stepped in compiled blocks, solver/step_kernels.py)."""
     n, m = 40, 4
     asm, joints, members = ss_beam(n=n, EI=FRYBA_EI, mu=FRYBA_MU)
     Q = 1e5
     an = Analysis(asm, one_wheel(moving_forces([Q], [0.0])), Track(tuple(members)), speed=speed, dt=5e-4,
                   knots_per_element=m, output_joints=(joints[n // 2],), tail=0.5)
-    res = solve(an)
+    res = solve(an, compiled_steps=compiled_steps)
     w = res.joint_history(joints[n // 2], "uz")
     t = res.t - (2 * SPAN / n) / speed  # the force starts two elements before the beam
     ref = fryba_moving_force(SPAN / 2, t, Q, speed, SPAN, FRYBA_EI, FRYBA_MU)
@@ -132,17 +135,19 @@ def test_modal_bridge_matches_fryba_series():
     assert res.joint_history(joints[n // 2], "uz").min() == pytest.approx(ref.min(), rel=5e-3)
 
 
-def test_sprung_mass_matches_independent_modal_ode():
+@pytest.mark.parametrize("compiled_steps", [False, True])
+def test_sprung_mass_matches_independent_modal_ode(compiled_steps):
     """Yang & Wu (2001) sprung mass (5750 kg, 1595 kN/m, massless wheel) at 100 km/h over their
     25 m beam vs the coupled modal ODE (8 modes) solved by solve_ivp (DOP853, rtol 1e-8):
-    peak midspan deflection within 0.5 %, peak body acceleration within 2 %."""
+    peak midspan deflection within 0.5 %, peak body acceleration within 2 % — stepped in Python and
+    in compiled blocks (solver/step_kernels.py)."""
     n = 60
     asm, joints, members = ss_beam(n=n)
     v = 100 / 3.6
     t0 = (2 * SPAN / n) / v
     an = Analysis(asm, one_wheel(sprung_mass()), Track(tuple(members)), speed=v, dt=5e-4,
                   output_joints=(joints[n // 2],), duration=t0 + SPAN / v)
-    res = solve(an)
+    res = solve(an, compiled_steps=compiled_steps)
     _, w_ref, zdd_ref, _ = sprung_mass_modal_ode(SPAN, E * I, MU, 5750.0, 1.595e6, 0.0, v, SPAN / v)
     w = res.joint_history(joints[n // 2], "uz")
     assert w.min() == pytest.approx(w_ref.min(), rel=5e-3)

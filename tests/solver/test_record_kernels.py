@@ -70,12 +70,12 @@ def _record_both(analysis: Analysis, monkeypatch) -> tuple:
     results = []
 
     class Both:
-        def __init__(self, *args):
+        def __init__(self, *args, **kwargs):
             self.pair = []
             for threshold in (10**12, 0, 10**12):
                 monkeypatch.setattr(compiled, "COMPILED_FROM", threshold)
                 if len(self.pair) < 2:
-                    self.pair.append(recorder.Recorder(*args))
+                    self.pair.append(recorder.Recorder(*args, **kwargs))
             assert [r.large for r in self.pair] == [False, True]
 
         def __getattr__(self, name):

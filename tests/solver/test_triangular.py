@@ -29,6 +29,7 @@ from solver.step_solves import TwoSolves, step_solves
 from solver.vehicles import Train, ice3_coach, moving_forces, sprung_mass
 
 from .beam_models import line_beam
+from .round_off import assert_round_off, rel
 
 
 def _spd(n: int, density: float, seed: int) -> sp.csc_matrix:
@@ -41,10 +42,6 @@ def _beam_effective_mass() -> sp.csc_matrix:
     """M + (Δt/2) C + (Δt²/4) K of a 3-D 40-member beam (Δt = 0.01 s), in the bridge's DOF order."""
     b, _, _ = line_beam(40, 40.0, supports={0: "xyzX", 40: "yzX"})
     return sp.csc_matrix(effective_mass(bridge_system(assemble(b.build())), 0.01))
-
-
-def _rel(x, ref) -> float:
-    return float(np.linalg.norm(x - ref) / np.linalg.norm(ref))
 
 
 @pytest.mark.parametrize("permc", ["NATURAL", "MMD_AT_PLUS_A"])
@@ -63,9 +60,9 @@ def test_substitutions_match_spsolve_and_dense_solve(make, permc):
               np.asfortranarray(rng.standard_normal((n, 8))), np.eye(n)[:, [0, n // 2, n - 1]]):
         x = tf.solve(b)
         assert x.shape == b.shape
-        assert _rel(A @ x, b) <= 1e-12
-        assert _rel(x, np.asarray(spla.spsolve(A, b)).reshape(b.shape)) <= 1e-12
-        assert _rel(x, np.linalg.solve(dense, b)) <= 1e-12
+        assert rel(A @ x, b) <= 1e-12
+        assert rel(x, np.asarray(spla.spsolve(A, b)).reshape(b.shape)) <= 1e-12
+        assert rel(x, np.linalg.solve(dense, b)) <= 1e-12
 
 
 def test_pivoted_factor_is_refused_and_factorised_keeps_superlu(monkeypatch):
@@ -99,24 +96,7 @@ def test_factorised_uses_the_substitutions_from_the_threshold(monkeypatch):
         monkeypatch.setattr(compiled, "COMPILED_FROM", threshold)
         solve_ = Factorised(A, "test").solve
         assert isinstance(solve_.__self__, owner)
-        assert _rel(solve_(b), ref) <= 1e-12
-
-
-def _assert_round_off(monkeypatch, an, ours, fields) -> None:
-    """``ours`` (a run of ``an`` by another order of the same products) is the reference — SuperLU's
-    solve twice a step — to round-off: each field within 10 times the change that multiplying the
-    reference's predictor right-hand side by 1 + 2⁻⁵² causes (1e-12 where it causes none). The bound
-    is measured because these runs amplify round-off (the energy-conserving scheme keeps the 2Δt
-    mode undamped: that 1-ulp change moves λ by ~2e-9 and the joint accelerations by ~5e-6
-    relative on the beam below)."""
-    monkeypatch.setattr(compiled, "COMPILED_FROM", 10**9)
-    ref = solve(an)
-    forward = TwoSolves.forward
-    monkeypatch.setattr(TwoSolves, "forward", lambda self, rhs: forward(self, rhs * (1.0 + 2.0 ** -52)))
-    nudged = solve(an)
-    for field in fields:
-        want, noise = getattr(ref, field), _rel(getattr(nudged, field), getattr(ref, field))
-        assert _rel(getattr(ours, field), want) <= max(10.0 * noise, 1e-12), (field, noise)
+        assert rel(solve_(b), ref) <= 1e-12
 
 
 @pytest.mark.parametrize("scheme", ["generalized-alpha", "energy-conserving"])
@@ -125,7 +105,7 @@ def test_run_with_substitutions_equals_run_with_superlu(monkeypatch, scheme):
     contact forces λ and the output joint's displacements with the compiled substitutions and two
     solves a step (threshold forced to 0; this banded factor's columns of L⁻¹ are refused, so no
     ConstraintColumns) equal those with SuperLU's solve (threshold forced above the model) to
-    round-off (:func:`_assert_round_off`) — the same factor, the updates in another order.
+    round-off (:func:`~tests.solver.round_off.assert_round_off`) — the same factor, the updates in another order.
     Section: A = 1 m², Iy = 3 m⁴, Iz = 10 m⁴, J = 4 m⁴, steel, 7.85 t/m (dead-load midspan
     deflection ≈ 2 cm)."""
     b, joints, members = line_beam(120, 60.0, supports={0: "xyzX", 120: "yzX"}, A=1.0, Iy=3.0, Iz=10.0, J=4.0)
@@ -140,7 +120,7 @@ def test_run_with_substitutions_equals_run_with_superlu(monkeypatch, scheme):
     monkeypatch.setattr(integrator, "step_solves", lambda *a: made.append(real(*a)) or made[-1])
     ours = solve(an)
     assert len(made) == 1 and isinstance(made[0], TwoSolves) and made[0].solve.__self__.__class__ is TriangularFactor
-    _assert_round_off(monkeypatch, an, ours, ["lam", "joint_u"])
+    assert_round_off(monkeypatch, an, ours, ["lam", "joint_u"])
 
 
 def _one_solve_columns(monkeypatch) -> list:
@@ -169,7 +149,7 @@ def test_one_solve_a_step_equals_two_solves(monkeypatch, case):
     substitution a step, the correction applied between them through the sparse columns of
     L⁻¹ P Gᵀ and U⁻ᵀ P Gᵀ (solver.triangular.ConstraintColumns), sums the same products in another
     order: each output (λ, joint displacements and accelerations, vehicle states, reactions, gaps)
-    agrees with the reference to round-off as :func:`_assert_round_off` measures it.
+    agrees with the reference to round-off as :func:`~tests.solver.round_off.assert_round_off` measures it.
 
     Model: a 3-D 60 m simply supported beam of 120 members (the section of the test above), a
     sprung mass (5 t on 2 MN/m, 0.8 t wheel) followed 12 m behind by a moving-force axle pair of
@@ -193,7 +173,7 @@ def test_one_solve_a_step_equals_two_solves(monkeypatch, case):
     if case == "unilateral":
         assert ours.contact_loss  # the wheel flew
         fields.append("gap")
-    _assert_round_off(monkeypatch, an, ours, fields)
+    assert_round_off(monkeypatch, an, ours, fields)
 
 
 def test_constraint_columns_against_dense_algebra():
@@ -217,7 +197,7 @@ def test_constraint_columns_against_dense_algebra():
             coef = rng.standard_normal(cols.size)
             cc.subtract(y, cols, coef)
             ref = np.linalg.solve(dense, b - G.T @ np.bincount(cols, coef, minlength=40))
-            assert _rel(cc.backward(y), ref) <= 1e-12
+            assert rel(cc.backward(y), ref) <= 1e-12
             F = G.toarray() @ np.linalg.solve(dense, G.toarray().T)
             rows, cols = np.array([1, 7, 39]), np.arange(40)
             assert np.abs(cc.flexibility(rows, cols) - F[rows]).max() <= 1e-12 * np.abs(F).max()
