@@ -6,15 +6,18 @@ the solver's arithmetic leaves results unchanged to round-off (issue 17's "done 
     # after it, and with the compiled paths forced on these small models, and the 1-ulp reference:
     .venv/bin/python benchmarks/examples_roundoff.py save /tmp/after.npz
     .venv/bin/python benchmarks/examples_roundoff.py save /tmp/forced.npz --forced
+    .venv/bin/python benchmarks/examples_roundoff.py save /tmp/kernels.npz --kernels
     .venv/bin/python benchmarks/examples_roundoff.py save /tmp/nudged.npz --nudge
-    .venv/bin/python benchmarks/examples_roundoff.py compare /tmp/before.npz /tmp/after.npz /tmp/forced.npz
+    .venv/bin/python benchmarks/examples_roundoff.py compare /tmp/before.npz /tmp/after.npz /tmp/forced.npz \
+        /tmp/kernels.npz
     .venv/bin/python benchmarks/examples_roundoff.py compare /tmp/after.npz /tmp/nudged.npz
 
 Saved per analysis: λ, joint displacements, the u and a envelopes' maxima, vehicle displacements,
 reactions, member end forces. ``compare`` prints, per analysis and field, max |a − b| / max |a|.
 ``--forced``: solver.compiled.COMPILED_FROM = 0 and solver.triangular.COLUMNS_MAX_RATIO = 1e9, so that
 the bundled examples (all below 3·10⁴ DOFs) run the compiled substitutions, one solve a step and the
-compiled recorder and K·u. ``--nudge``: the predictor's right-hand side multiplied by 1 + 2⁻⁵² every
+compiled recorder and K·u. ``--kernels``: solver.compiled.COMPILED_STEPS_FROM = 0, so that every run the
+step kernels cover steps in compiled blocks (solver/step_kernels.py). ``--nudge``: the predictor's right-hand side multiplied by 1 + 2⁻⁵² every
 step — how far these runs amplify a 1-ulp change, the scale "round-off" means here (the
 energy-conserving and generalised-α schemes carry the undamped or lightly damped 2Δt mode of λ and
 the joint accelerations). No clock is read; nothing is written but the named file.
@@ -34,11 +37,14 @@ import numpy as np  # noqa: E402
 FIELDS = ("lam", "joint_u", "envelope_u_max", "envelope_a_max", "vehicle_u", "reactions", "member_forces")
 
 
-def save(path: str, forced: bool, nudge: bool) -> None:
+def save(path: str, forced: bool, nudge: bool, kernels: bool = False) -> None:
     from projects.compile import compile_analysis
     from projects.fileio import load_project
     from solver.integrator import solve
 
+    if kernels:
+        import solver.compiled as compiled
+        compiled.COMPILED_STEPS_FROM = 0
     if forced:
         import solver.compiled as compiled
         import solver.triangular as triangular
@@ -82,12 +88,13 @@ def main(argv=None) -> None:
     s.add_argument("path")
     s.add_argument("--forced", action="store_true")
     s.add_argument("--nudge", action="store_true")
+    s.add_argument("--kernels", action="store_true")
     c = sub.add_parser("compare")
     c.add_argument("reference")
     c.add_argument("others", nargs="+")
     args = p.parse_args(argv)
     if args.cmd == "save":
-        save(args.path, args.forced, args.nudge)
+        save(args.path, args.forced, args.nudge, args.kernels)
     else:
         compare(args.reference, args.others)
 

@@ -31,6 +31,8 @@ problem on the analysis.
 from __future__ import annotations
 
 import dataclasses
+import functools
+import json
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Generator
@@ -40,7 +42,7 @@ from solver.scenario import TrainRun
 from solver.track import resolve_track
 from solver.vehicles import check_vehicle
 
-from .build import StructureTables, arguments, irregularity_of, speed_table_of, vehicle_of
+from .build import ORDER, StructureTables, arguments, irregularity_of, speed_table_of, vehicle_of
 from .catalogue import ANALYSIS, BRIDGE, DAMPING, DIRECTIONS, OTHER_TRAIN, TABLE_SPECS, TRACK
 from .document import Project
 from .errors import Problem, ProjectError
@@ -280,19 +282,45 @@ def _other_runs(project: Project, row: dict, tables: StructureTables, asm, irreg
     return tuple(runs), tuple(cars), tuple(warnings)
 
 
+#: Structures of at most this many rows (the structure tables' rows together) are kept for the next
+#: compile of the same structure (:func:`_structure`); larger ones take seconds to assemble, against
+#: which the compile's other work is small, and memory.
+STRUCTURE_CACHE_ROWS = 20_000
+
+
+def _structure(data: dict) -> tuple[StructureTables, object]:
+    """(tables, assembled structure) of the document's structure tables, self-weight and damping: the
+    last two structures of at most STRUCTURE_CACHE_ROWS rows are kept (a sweep compiles every case of
+    the same bridge; the GUI compiles after every edit, most of which leave the structure as it is).
+    Both are only read after they are made."""
+    parts = ({t: data.get(t) for t in ORDER}, data.get("self_weight", True), data.get("damping"))
+    if sum(len(rows or []) for rows in parts[0].values()) > STRUCTURE_CACHE_ROWS:
+        return _build_structure(*parts)
+    return _kept_structure(json.dumps(parts, sort_keys=True, allow_nan=False))
+
+
+@functools.lru_cache(maxsize=2)
+def _kept_structure(key: str) -> tuple[StructureTables, object]:
+    """:func:`_build_structure` of the parts in ``key`` (JSON), kept."""
+    return _build_structure(*json.loads(key))
+
+
+def _build_structure(tables_data: dict, self_weight: bool, damping) -> tuple[StructureTables, object]:
+    tables = StructureTables(tables_data)
+    tables.add_all()
+    if self_weight:
+        tables.b.self_weight()
+    if damping is not None:
+        tables.b.rayleigh(**arguments(DAMPING, damping, tables.b.rayleigh))
+    return tables, tables.assemble()
+
+
 def _compile(project: Project, analysis_id) -> Compiled:
     row = _analysis_row(project, analysis_id)
     aid = row["id"]
     owner = ("analysis", aid, "analyses")
 
-    data = project.data
-    tables = StructureTables(data)
-    tables.add_all()
-    if data.get("self_weight", True):
-        tables.b.self_weight()
-    if data.get("damping") is not None:
-        tables.b.rayleigh(**arguments(DAMPING, data["damping"], tables.b.rayleigh))
-    asm = tables.assemble()
+    tables, asm = _structure(project.data)
 
     track_row = _find(project, "tracks", row.get("track"), owner, "track")
     track = _track(track_row, tables)

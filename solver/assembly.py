@@ -197,6 +197,28 @@ class AssembledStructure:
         forms K·u from member deformations and static solutions are refined."""
         return self.mesh_roundoff > FINE_MESH_ROUNDOFF
 
+    def _deformation_inputs(self, order):
+        """(T with columns in ``order``, frame ends, x_j − x_i, local stiffnesses, truss ends, directions,
+        EA/L, spring joints) of :meth:`internal_force_operator`."""
+        s = self.structure
+        k_loc = frame_stiffness(self.frame_length, s.frame_E, s.frame_G, s.frame_A, s.frame_Iy, s.frame_Iz,
+                                s.frame_J)
+        ends = self.frame_ends
+        dx = self.joint_coords[ends[:, 1]] - self.joint_coords[ends[:, 0]]
+        T = self.T if order is None else sp.csr_matrix(self.T)[:, np.asarray(order)]
+        return (T, ends, dx, k_loc, self.truss_ends, self.truss_direction, s.truss_E * s.truss_A / self.truss_length,
+                s.spring_joints)
+
+    def internal_force_operands(self, order: np.ndarray | None = None) -> tuple:
+        """The compiled K·u's operands (T, Tᵀ, members) of :func:`solver.deformation_kernels.deformation_operands`
+        for :meth:`internal_force_operator` (``order`` as there): what the step kernels
+        (:mod:`solver.step_kernels`) form K·u from on a fine mesh. Imports numba."""
+        from .deformation_kernels import deformation_operands
+
+        T, ends, dx, k_loc, t_ends, t_dir, t_k, sj = self._deformation_inputs(order)
+        return deformation_operands(T, ends, dx, self.frame_axes, k_loc, t_ends, t_dir, t_k, sj,
+                                    self.structure.spring_k)
+
     def internal_force_operator(self, order: np.ndarray | None = None) -> Callable[[np.ndarray], np.ndarray]:
         """``force(u)`` → K·u (n,) on the free DOFs (N, N·m), formed member by member from
         member *deformations* (see :func:`element_deformation_forces`), not by the assembled
@@ -217,15 +239,8 @@ class AssembledStructure:
         compiled pass per vector, :func:`solver.deformation_kernels.deformation_force`; below it numpy,
         vectorised over members. Both agree to round-off.
         """
+        T, ends, dx, k_loc, t_ends, t_dir, t_k, sj = self._deformation_inputs(order)
         s = self.structure
-        k_loc = frame_stiffness(self.frame_length, s.frame_E, s.frame_G, s.frame_A, s.frame_Iy, s.frame_Iz,
-                                s.frame_J)
-        ends = self.frame_ends
-        dx = self.joint_coords[ends[:, 1]] - self.joint_coords[ends[:, 0]]
-        t_ends, t_dir = self.truss_ends, self.truss_direction
-        t_k = s.truss_E * s.truss_A / self.truss_length
-        sj = s.spring_joints
-        T = self.T if order is None else sp.csr_matrix(self.T)[:, np.asarray(order)]
         if self.n >= compiled.COMPILED_FROM:
             from .deformation_kernels import deformation_force
 

@@ -43,8 +43,8 @@ _COLS = (0, 3, 1, 5, 2, 4, 2, 4, 1, 5, 2, 4, 1, 5)
 
 @compiled("void(float64[::1], int32[:, ::1], float64[:, ::1], int32[:, ::1], float64[:, ::1], float64[::1], "
           "int32[:, ::1], float64[:, ::1], float64[::1])")
-def _member_forces(uf, frame_ends, frames, truss_ends, truss_dir, truss_k, spring_joints, spring_k,
-                   ff):  # pragma: no cover - compiled
+def member_forces(uf, frame_ends, frames, truss_ends, truss_dir, truss_k, spring_joints, spring_k,
+                  ff):  # pragma: no cover - compiled
     """ff (6·nj,) ← the end forces of all members (N, N·m) summed on the full DOFs, from the full
     displacements uf (6·nj,; m, rad). frames: :func:`frame_coefficients`; the others as
     :func:`deformation_force` takes them (int32, float64, C order)."""
@@ -107,6 +107,20 @@ def frame_coefficients(axes: np.ndarray, dx: np.ndarray, k_loc: np.ndarray) -> n
     return np.concatenate([axes.reshape(-1, 9), dx, k6[:, _ROWS, _COLS]], axis=1)
 
 
+def deformation_operands(T: sp.csr_matrix, frame_ends, dx, axes, k_loc, truss_ends, truss_dir, truss_k, spring_joints,
+                         spring_k) -> tuple:
+    """(T, Tᵀ, members): T and Tᵀ as CSR and the arrays :func:`member_forces` takes after u_full
+    (``members``: frame ends, :func:`frame_coefficients`, truss ends, directions, EA/L, spring joints
+    and stiffnesses; int32 and float64, C order). Arguments as :func:`deformation_force`."""
+    T = sp.csr_matrix(T)
+    ints = {"dtype": np.int32, "order": "C"}
+    members = (np.array(frame_ends, **ints).reshape(-1, 2), frame_coefficients(axes, dx, k_loc),
+               np.array(truss_ends, **ints).reshape(-1, 2), np.array(truss_dir, dtype=float).reshape(-1, 3),
+               np.array(truss_k, dtype=float), np.array(spring_joints, **ints).reshape(-1, 2),
+               np.array(spring_k, dtype=float).reshape(-1, 6))
+    return T, T.T.tocsr(), members
+
+
 def deformation_force(T: sp.csr_matrix, frame_ends, dx, axes, k_loc, truss_ends, truss_dir, truss_k, spring_joints,
                       spring_k) -> Callable[[np.ndarray], np.ndarray]:
     """``force(u)`` → K·u (N, N·m) on the free DOFs, u (n,) or (n, k) (m, rad; by columns), as the
@@ -119,18 +133,13 @@ def deformation_force(T: sp.csr_matrix, frame_ends, dx, axes, k_loc, truss_ends,
     joints exert on the members), springs' k·(u_a − u_b) at their first joint and minus it at their
     second.
     """
-    T = sp.csr_matrix(T)
-    Tt = T.T.tocsr()
-    ints = {"dtype": np.int32, "order": "C"}
-    members = (np.array(frame_ends, **ints).reshape(-1, 2), frame_coefficients(axes, dx, k_loc),
-               np.array(truss_ends, **ints).reshape(-1, 2), np.array(truss_dir, dtype=float).reshape(-1, 3),
-               np.array(truss_k, dtype=float), np.array(spring_joints, **ints).reshape(-1, 2),
-               np.array(spring_k, dtype=float).reshape(-1, 6))
+    T, Tt, members = deformation_operands(T, frame_ends, dx, axes, k_loc, truss_ends, truss_dir, truss_k,
+                                          spring_joints, spring_k)
     n = T.shape[1]
 
     def one(u: np.ndarray) -> np.ndarray:
         f_full = np.empty(T.shape[0])
-        _member_forces(T @ u, *members, f_full)
+        member_forces(T @ u, *members, f_full)
         return Tt @ f_full
 
     def force(u: np.ndarray) -> np.ndarray:

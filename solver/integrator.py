@@ -109,17 +109,17 @@ class _Moving:
         shape = s.shape + (4,)
         return idx.astype(np.int64, copy=False).reshape(shape), val.reshape(shape)
 
-    def steps(self, n0: int, n1: int, dt: float, rho: Callable):
+    def steps(self, n0: int, n1: int, dt: float, rho: Callable, half: bool = True):
         """Wheel kinematics of steps n0 … n1−1, evaluated in one vectorised call.
 
-        Returns (ρ at t_{n+1}, indices and values at t_{n+1}, indices and values at
+        Returns (ρ at t_{n+1}, indices and values at t_{n+1}, and with ``half`` indices and values at
         t_{n+½}), each with a leading axis of n1 − n0 steps.
         """
         k = np.arange(n0, n1)
-        s = self.s(dt * np.concatenate([k + 1.0, k + 0.5]))
+        s = self.s(dt * (np.concatenate([k + 1.0, k + 0.5]) if half else k + 1.0))
         idx, val = self._weights(s)
         m = len(k)
-        return rho(s[:m]), idx[:m], val[:m], idx[m:], val[m:]
+        return (rho(s[:m]), idx[:m], val[:m], idx[m:], val[m:]) if half else (rho(s), idx, val)
 
 
 #: No wheel landed in this step (unilateral contact).
@@ -516,7 +516,7 @@ def _kernel_factor(model: _Coupled, A: Factorised, solves, flex, compiled_steps:
     """The factor's triangles for the compiled step kernels (:mod:`solver.step_kernels`), or None to step
     in Python: ``compiled_steps`` False, or None and fewer steps than
     :data:`solver.compiled.COMPILED_STEPS_FROM`; or a model the kernels do not cover — unilateral
-    contact, a modal bridge, K x from member deformations, one solve a step (``solves`` not
+    contact, a modal bridge, one solve a step (``solves`` not
     :class:`~solver.step_solves.TwoSolves`), a track flexibility stored on demand, a pivoted factor."""
     from . import compiled
     from .step_solves import TwoSolves
@@ -524,18 +524,56 @@ def _kernel_factor(model: _Coupled, A: Factorised, solves, flex, compiled_steps:
     if compiled_steps is False or (compiled_steps is None and model.n_steps < compiled.COMPILED_STEPS_FROM):
         return None
     system = model.system
-    if model.analysis.contact != "bilateral" or system.Phi is not None or system.stiffness_force is not None:
+    if model.analysis.contact != "bilateral" or system.Phi is not None:
         return None
     if model.train.n_wheels and not (isinstance(solves, TwoSolves) and flex.keeps_all):
         return None
     return A.triangular()
 
 
-def _kernel_operands(model: _Coupled, factor, op, base: np.ndarray, c_ref: np.ndarray) -> tuple:
-    """The bridge's operands of a step kernel: ``base`` (N,), the stacked operator ``op`` (N × 2N) as CSR
-    arrays, the factor's triangles, Gx as CSR arrays, c_ref (see :func:`solver.step_kernels.alpha_steps`)."""
-    return (np.ascontiguousarray(base, dtype=float), *_csr_arrays(op), factor.perm, *factor.l, *factor.u,
+def _pair_arrays(A, B) -> tuple:
+    """(indptr, indices, A's data, B's data) of two sparse matrices of one shape on the union of their
+    CSR patterns (each zero where the other alone has an entry): the step kernels' pair product."""
+    A, B = sp.csr_matrix(A), sp.csr_matrix(B)
+    A.sort_indices()
+    B.sort_indices()
+    union = (abs(A) + abs(B)).tocsr()
+    union.sort_indices()
+    n = A.shape[1]
+
+    def keys(M):
+        return np.repeat(np.arange(M.shape[0], dtype=np.int64), np.diff(M.indptr)) * n + M.indices
+
+    where = keys(union)
+    data = []
+    for M in (A, B):
+        d = np.zeros(union.nnz)
+        d[np.searchsorted(where, keys(M))] = M.data
+        data.append(d)
+    return union.indptr.astype(np.int32), union.indices.astype(np.int32), *data
+
+
+def _kernel_operands(model: _Coupled, factor, name: str, scale: float, base: np.ndarray, c_ref: np.ndarray,
+                     sign: float = 1.0) -> tuple:
+    """The bridge's operands of a step kernel: ``base`` (N,); the pair (sign·A, sign·scale·K) (A the
+    system's matrix ``name``, :func:`_pair_arrays`) — (sign·A, 0) and the deformation operands of K x
+    on a fine mesh (:meth:`~solver.assembly.AssembledStructure.internal_force_operands`), else those
+    empty; the factor's triangles; Gx as CSR arrays; c_ref (see :func:`solver.step_kernels.alpha_steps`)."""
+    system = model.system
+    A = sign * getattr(system, name)
+    if system.stiffness_force is None:
+        empty = _csr_arrays(sp.csr_matrix((0, 0)))
+        pair, deform = _pair_arrays(A, (sign * scale) * system.K), (False, *empty, *empty, *_NO_MEMBERS)
+    else:
+        T, Tt, members = model.analysis.structure.internal_force_operands(system.order)
+        pair, deform = _pair_arrays(A, sp.csr_matrix(A.shape)), (True, *_csr_arrays(T), *_csr_arrays(Tt), *members)
+    return (np.ascontiguousarray(base, dtype=float), *pair, *deform, factor.perm, *factor.l, *factor.u,
             factor.d_inv, *_csr_arrays(model.Gx), np.ascontiguousarray(c_ref, dtype=float))
+
+
+#: The member arrays of a step kernel's K x without deformations (never read).
+_NO_MEMBERS = (np.zeros((0, 2), dtype=np.int32), np.zeros((0, 26)), np.zeros((0, 2), dtype=np.int32), np.zeros((0, 3)),
+               np.zeros(0), np.zeros((0, 2), dtype=np.int32), np.zeros((0, 6)))
 
 
 def _csr_arrays(A) -> tuple:
@@ -575,13 +613,17 @@ def _compiled_loop(model: _Coupled, rec: Recorder, step_block: Callable, half: b
     while n < n_steps:
         count = min(KINEMATICS_BLOCK, rec.room(n), n_steps - n)
         if model.train.n_wheels:
-            kin = model.wheels.steps(n, n + count, dt, model.rho)
-            wheels = tuple(np.ascontiguousarray(q) for q in (kin if half else kin[:3]))
+            wheels = tuple(np.ascontiguousarray(q) for q in model.wheels.steps(n, n + count, dt, model.rho, half))
         else:
             wheels = _no_wheels(count)
             wheels = wheels + wheels[1:] if half else wheels
         axles = (*model.axles.weights_at(dt * np.arange(n + 1.0, n + count + 1.0)), loads)
-        step_block(wheels, tuple(np.ascontiguousarray(q) for q in axles), rec.block(n, count), status)
+        try:
+            step_block(wheels, tuple(np.ascontiguousarray(q) for q in axles), rec.block(n, count), status)
+        except np.linalg.LinAlgError:
+            raise SolverError(f"run diverged between steps {n + 1} and {n + count} (t = {(n + 1) * dt:.4f} … "
+                              f"{(n + count) * dt:.4f} s): the wheels' contact system is singular",
+                              entity="analysis", prefix="") from None
         if status[1]:
             k = n + int(status[0])
             what = "contact forces" if status[1] == 1 else "bridge velocities"
@@ -653,7 +695,7 @@ def run(analysis: Analysis, compiled_steps: bool | None = None) -> Generator[Pro
     if factor is not None:
         from .step_kernels import energy_steps
 
-        bridge = _kernel_operands(model, factor, -system.pair_operator("M", -h), hP, c_ref)
+        bridge = _kernel_operands(model, factor, "M", -h, hP, c_ref, sign=-1.0)
         if nw:
             train_ops = _kernel_train(load_t, predictor_t, wd, Mt_inv_w, S_t, h)
             store = (flex.store, flex.slot)
@@ -850,7 +892,7 @@ def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, stati
     if factor is not None:
         from .step_kernels import alpha_steps
 
-        bridge = _kernel_operands(model, factor, system.pair_operator("C", 1.0), system.P, c_ref)
+        bridge = _kernel_operands(model, factor, "C", 1.0, system.P, c_ref)
         if nw:
             train_ops = _kernel_train(load_t, forces_t, wd, Mt_inv_w, S_t, kk)
             store = (flex.store, flex.slot)
@@ -884,8 +926,8 @@ def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, stati
             acc_t1 = load_t - forces_t @ known_t[1::-1].ravel()  # M̃ᵗ⁻¹ (Pᵗ − Cᵗ ṽᵗ − Kᵗ ũᵗ)
             k = n % KINEMATICS_BLOCK
             if k == 0:
-                kinematics = model.wheels.steps(n, min(n + KINEMATICS_BLOCK, n_steps), dt, model.rho)
-            rho1, i1, w1 = (q[k] for q in kinematics[:3])
+                kinematics = model.wheels.steps(n, min(n + KINEMATICS_BLOCK, n_steps), dt, model.rho, half=False)
+            rho1, i1, w1 = (q[k] for q in kinematics)
             # predicted constraint residual Lᵗ u* + Lᵇ (x* − x_ref) + ρ at t_{n+1}, with
             # x* = x̃ + kk ẍ* (its known part, then the predictor's track values at the wheels)
             u_star_w = known_t[0, wd] + kk * acc_t1[wd]

@@ -197,8 +197,10 @@ class Recorder:
         self.joint_a[n0:n0 + count] = Ya[rows["out"]].T
         self.member_forces[out] = Yu[rows["members"]].T.reshape(count, -1, 12) - self.member_load
         loads = self._G_rT @ np.ascontiguousarray(self._load[:count, self._load_cols].T)
-        self.reactions[n0:n0 + count] = (Yu[rows["reaction_u"]] + Yv[rows["reaction"]] + Ya[rows["reaction"]]
-                                         + loads).T - self.P_r
+        reactions = Yu[rows["reaction_u"]] + Yv[rows["reaction"]]  # then in place: a planar model restrains
+        reactions += Ya[rows["reaction"]]  # half its DOFs, and these blocks are large
+        reactions += loads
+        np.subtract(reactions.T, self.P_r, out=self.reactions[n0:n0 + count])
         self.u_envelope.update(self._x[:count], Yu[rows["envelope_u"]])
         self.a_envelope.update(self._a[:count], Ya[rows["envelope_a"]])
         for k in range(count):

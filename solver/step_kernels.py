@@ -11,17 +11,19 @@ What a block needs from Python, computed before the call: the wheels' kinematics
 values at t_{n+1}, and at t_{n+½} for the energy-conserving scheme, irregularity at t_{n+1}), the
 moving-force axles' basis indices and values at t_{n+1}. Every column of the track flexibility F
 must be stored (:meth:`~solver.flexibility.TrackFlexibility.keeps_all`, small models): the kernels
-read F and never compute a column. The bridge is a full model whose K x is the assembled product
-(no deformation route), stepped with two solves (not :class:`~solver.triangular.ConstraintColumns`),
+read F and never compute a column. The bridge is a full model (K x the assembled product, or on a fine
+mesh formed from the members' deformations by :func:`solver.deformation_kernels.member_forces`),
+stepped with two solves (not :class:`~solver.triangular.ConstraintColumns`),
 whose factor has equal row and column orders
 (:class:`~solver.triangular.TriangularFactor`). Unilateral contact and modal bridges keep the
 Python loops.
 
-Per step, both schemes: the bridge predictor (one CSR product with the stacked [C K] or [M −hK],
-one solve over the factor's triangles), the train predictor (CSR: block-diagonal by car), the
+Per step, both schemes: the bridge predictor (C ṽ + K x̃ or M v − h K x in one pass over their
+joint pattern, one solve over the factor's triangles), the train predictor (CSR: block-diagonal by car), the
 wheels' predicted values from Gx's rows under them, the contact system S λ = r (S gathered from F,
-solved by Gaussian elimination with partial pivoting, as LAPACK's gesv that ``numpy.linalg.solve``
-calls), the correction by the contact forces (Gxᵀ r, a second solve), the updates, and the rows
+solved by Cholesky in generalised-α, where S is symmetric positive definite — by LAPACK's gesv
+through numba's ``numpy.linalg.solve`` if a pivot is not positive, and in the energy-conserving
+scheme, whose S is not symmetric), the correction by the contact forces (Gxᵀ r, a second solve), the updates, and the rows
 the recorder buffers. Each returns early at the first step whose contact
 forces (``status[1]`` = 1) or bridge velocities (2) are not finite; ``status[0]`` is the number of
 steps completed.
@@ -36,6 +38,7 @@ from __future__ import annotations
 import numpy as np
 
 from .compiled import compiled
+from .deformation_kernels import member_forces
 from .triangular import backward_substitute, forward_substitute
 
 _I, _F = "int32[::1]", "float64[::1]"
@@ -50,14 +53,50 @@ def _solve(perm, lp, li, lx, up, ui, ux, d_inv, b, y, x):  # pragma: no cover - 
     backward_substitute(perm, up, ui, ux, d_inv, y, x)
 
 
-@compiled(f"void({_CSR}, {_F}, {_F}, {_F})")
-def _rhs(opp, opi, opx, base, xv, out):  # pragma: no cover - compiled
-    """out = base − Op xv for a CSR operator Op (n × 2n) and xv (2n,)."""
+#: A pair of matrices on one CSR pattern (the union of theirs): indptr, indices, A's and B's data.
+_PAIR = f"{_I}, {_I}, {_F}, {_F}"
+
+
+@compiled(f"void({_PAIR}, {_F}, {_F}, {_F}, {_F})")
+def _rhs(pp, pi, ax, bx, base, a, b, out):  # pragma: no cover - compiled
+    """out = base − (A a + B b) for A, B (n × n) on one CSR pattern: each row's two sums run side by side
+    (one index read for both, and two independent chains of additions)."""
+    for r in range(out.shape[0]):
+        acc_a, acc_b = 0.0, 0.0
+        for p in range(pp[r], pp[r + 1]):
+            j = pi[p]
+            acc_a += ax[p] * a[j]
+            acc_b += bx[p] * b[j]
+        out[r] = base[r] - (acc_a + acc_b)
+
+
+#: K·x from member deformations (fine meshes): on, T and Tᵀ (CSR), then the arrays of
+#: :func:`solver.deformation_kernels.member_forces` (frame ends, coefficients, truss ends, directions, EA/L,
+#: spring joints and stiffnesses); off: empty arrays, and K is in the stacked operator.
+_DEFORM = (f"boolean, {_CSR}, {_CSR}, int32[:, ::1], float64[:, ::1], int32[:, ::1], float64[:, ::1], {_F}, "
+           "int32[:, ::1], float64[:, ::1]")
+
+
+@compiled(f"void({_DEFORM}, {_F}, float64, {_F})")
+def _subtract_deformation_force(on, tp, ti, tx, sp_, si, sx, fe, fr, te, td, tk, sj, sk, x, scale,
+                                out):  # pragma: no cover - compiled
+    """out −= scale · K x with K x = Tᵀ f(T x) from the members' deformations, as
+    :func:`solver.deformation_kernels.deformation_force` forms it (nothing when not ``on``)."""
+    if not on:
+        return
+    n_full = tp.shape[0] - 1
+    uf, ff = np.empty(n_full), np.empty(n_full)
+    for r in range(n_full):
+        acc = 0.0
+        for p in range(tp[r], tp[r + 1]):
+            acc += tx[p] * x[ti[p]]
+        uf[r] = acc
+    member_forces(uf, fe, fr, te, td, tk, sj, sk, ff)
     for r in range(out.shape[0]):
         acc = 0.0
-        for p in range(opp[r], opp[r + 1]):
-            acc += opx[p] * xv[opi[p]]
-        out[r] = base[r] - acc
+        for p in range(sp_[r], sp_[r + 1]):
+            acc += sx[p] * ff[si[p]]
+        out[r] -= scale * acc
 
 
 @compiled(f"void({_CSR}, {_F}, {_F}, int64[:, ::1], float64[:, ::1], {_F})")
@@ -117,33 +156,35 @@ def _contact_matrix(store, slot, i1, w1, ih, wh, base, scale, symmetric, out):  
                 out[j, i] = out[i, j]
 
 
-@compiled("void(float64[:, ::1], float64[::1])")
-def _lu_solve(S, g):  # pragma: no cover - compiled
-    """g ← S⁻¹ g, S (n × n) overwritten by its factors: Gaussian elimination with partial pivoting by
-    rows (LAPACK's dgesv, which ``numpy.linalg.solve`` calls, does the same). A singular S gives
-    non-finite numbers, which the kernels report as diverged contact forces."""
+@compiled("boolean(float64[:, ::1], float64[::1])")
+def _cholesky_solve(S, g):  # pragma: no cover - compiled
+    """g ← S⁻¹ g for a symmetric positive definite S (n × n; its lower triangle is overwritten by the
+    Cholesky factor L, S = L Lᵀ); False, with S and g spoilt, when a pivot is not positive."""
     n = S.shape[0]
-    for k in range(n):
-        p, big = k, abs(S[k, k])
-        for i in range(k + 1, n):
-            if abs(S[i, k]) > big:
-                p, big = i, abs(S[i, k])
-        if p != k:
-            for j in range(n):
-                S[k, j], S[p, j] = S[p, j], S[k, j]
-            g[k], g[p] = g[p], g[k]
-        d = S[k, k]
-        for i in range(k + 1, n):
-            f = S[i, k] / d
-            if f != 0.0:
-                for j in range(k + 1, n):
-                    S[i, j] -= f * S[k, j]
-                g[i] -= f * g[k]
-    for k in range(n - 1, -1, -1):
-        acc = g[k]
-        for j in range(k + 1, n):
-            acc -= S[k, j] * g[j]
-        g[k] = acc / S[k, k]
+    for j in range(n):
+        d = S[j, j]
+        for k in range(j):
+            d -= S[j, k] * S[j, k]
+        if not d > 0.0:
+            return False
+        d = np.sqrt(d)
+        S[j, j] = d
+        for i in range(j + 1, n):
+            acc = S[i, j]
+            for k in range(j):
+                acc -= S[i, k] * S[j, k]
+            S[i, j] = acc / d
+    for i in range(n):  # L y = g
+        acc = g[i]
+        for k in range(i):
+            acc -= S[i, k] * g[k]
+        g[i] = acc / S[i, i]
+    for i in range(n - 1, -1, -1):  # Lᵀ x = y
+        acc = g[i]
+        for k in range(i + 1, n):
+            acc -= S[k, i] * g[k]
+        g[i] = acc / S[i, i]
+    return True
 
 
 @compiled(f"void({_CSR}, {_F}, {_F})")
@@ -167,7 +208,8 @@ def _known(op, state, out):  # pragma: no cover - compiled
 
 @compiled("void(float64[:, ::1], float64[::1], float64[::1], float64[:, ::1])")
 def _advance(known, new_op, acc1, state):  # pragma: no cover - compiled
-    """state (4 × n) ← [ũ; ṽ; d] + new_op ẍₙ₊₁ and ẍₙ₊₁, as :meth:`solver.integrator._AlphaUpdate.advance`."""
+    """state (4 × n) ← [ũ; ṽ; d] + new_op ẍₙ₊₁ and ẍₙ₊₁, as
+    :meth:`solver.integrator._AlphaUpdate.advance`."""
     for j in range(acc1.shape[0]):
         q = acc1[j]
         for r in range(3):
@@ -175,7 +217,7 @@ def _advance(known, new_op, acc1, state):  # pragma: no cover - compiled
         state[3, j] = q
 
 
-_BRIDGE = f"{_F}, {_CSR}, {_FACTOR}, {_CSR}, {_F}"  # P (or hP), Op, factor, Gx, c_ref
+_BRIDGE = f"{_F}, {_PAIR}, {_DEFORM}, {_FACTOR}, {_CSR}, {_F}"  # P (or hP), the pair, K x, factor, Gx, c_ref
 _AXLES = "int64[:, :, ::1], float64[:, :, ::1], float64[::1], float64[::1]"  # indices, values at t_{n+1}, loads, r
 _TRAIN = f"{_F}, {_CSR}, int64[::1], {_CSR}, float64[:, ::1]"  # load, predictor or forces, wd, M⁻¹Eᵀ, S_t
 _WHEELS = "float64[:, ::1], int64[:, :, ::1], float64[:, :, ::1]"  # ρ, indices, values at t_{n+1}
@@ -185,14 +227,15 @@ _OUT = ", ".join(["float64[:, ::1]"] * 8)  # x, v, a, load, vehicle u, v (t_{n+1
 
 @compiled(f"void(float64[:, ::1], {_BRIDGE}, float64[:, ::1], float64[::1], {_AXLES}, float64[:, ::1], {_TRAIN}, "
           f"float64, {_WHEELS}, {_FLEX}, {_OUT}, float64, int64[::1])")
-def alpha_steps(state, P, opp, opi, opx, perm, lp, li, lx, up, ui, ux, d_inv, gp, gi, gx, c_ref, known_op, new_op,
+def alpha_steps(state, P, pp, pi, ax, bx, on, tp, ti, tx, sp_, si, sx, fe, fr, te, td, tk, sj, sk, perm, lp, li, lx, up, ui, ux, d_inv, gp, gi, gx, c_ref, known_op, new_op,
                 ax_i, ax_w, ax_q, r_axles, state_t, load_t, fp, fi, fx, wd, mp, mi, mx, S_t, kk, rho1, i1, w1,
                 store, slot, lam, r_lam, X, V, A, LOAD, VU, VV, LAM, VA, dt, status):  # pragma: no cover - compiled
     """Bilateral generalised-α steps, one per row of X, as :func:`solver.integrator._run_generalized_alpha`.
 
     In/out: ``state`` (4 × N) [x; v; a; ẍ] of the bridge, ``state_t`` (4 × nd) of the train, ``lam``
-    (nw,) λ at t_n, ``r_lam`` and ``r_axles`` (n_b,) their basis-space loads at t_n. Operators: ``Op``
-    (N × 2N, CSR) [C K] on [ṽ; x̃]; the factor of M̃; Gx (n_b × N, CSR); c_ref = Gx x_ref;
+    (nw,) λ at t_n, ``r_lam`` and ``r_axles`` (n_b,) their basis-space loads at t_n. Operators: the
+    pair (C, K) on one pattern (``_PAIR``; K zero with K x̃ from the members' deformations, ``_DEFORM``);
+    the factor of M̃; Gx (n_b × N, CSR); c_ref = Gx x_ref;
     ``known_op`` (3 × 4), ``new_op`` (4,) of :class:`~solver.integrator._AlphaUpdate`; train:
     load_t = M̃ᵗ⁻¹ Pᵗ, forces_t = M̃ᵗ⁻¹ [Cᵗ Kᵗ], wheel DOFs wd, Mt_inv_w = M̃ᵗ⁻¹ Eᵀ, S_t; kk = cβΔt².
     Per step k (rows): axle (ax_i, ax_w) and wheel (i1, w1) basis weights and ρ (rho1) at t_{n+1}.
@@ -201,16 +244,15 @@ def alpha_steps(state, P, opp, opi, opx, perm, lp, li, lx, up, ui, ux, d_inv, gp
     """
     n, nb, nd, nw, na = state.shape[1], c_ref.shape[0], state_t.shape[1], wd.shape[0], ax_q.shape[0]
     known, known_t = np.empty((3, n)), np.empty((3, nd))
-    xv, xt = np.empty(2 * n), np.empty(2 * nd)
+    xt = np.empty(2 * nd)
     rhs, y, z, corr, vb_old = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     r_ax1, r_lam1, zeros = np.zeros(nb), np.zeros(nb), np.zeros(nb)
     acc_t, acc_t1, mw, vt_old = np.empty(nd), np.empty(nd), np.empty(nd), np.empty(nd)
     u_w, acc_w, g, S = np.empty(nw), np.empty(nw), np.empty(nw), np.empty((nw, nw))
     for k in range(X.shape[0]):
         _known(known_op, state, known)
-        xv[:n] = known[1]
-        xv[n:] = known[0]
-        _rhs(opp, opi, opx, P, xv, rhs)  # Pₙ₊₁ − C ṽ − K x̃
+        _rhs(pp, pi, ax, bx, P, known[1], known[0], rhs)  # Pₙ₊₁ − C ṽ − K x̃
+        _subtract_deformation_force(on, tp, ti, tx, sp_, si, sx, fe, fr, te, td, tk, sj, sk, known[0], 1.0, rhs)
         if na:
             _scatter(ax_i[k], ax_w[k], ax_q, 1.0, r_ax1)
             _add_gxt(gp, gi, gx, r_ax1, -1.0, rhs)
@@ -232,8 +274,10 @@ def alpha_steps(state, P, opp, opi, opx, perm, lp, li, lx, up, ui, ux, d_inv, gp
             for i in range(nw):  # predicted residual Lᵗ u* + Lᵇ (x* − x_ref) + ρ at t_{n+1}
                 g[i] = u_w[i] + kk * acc_w[i] - (known_t[0, wd[i]] + kk * acc_t[wd[i]]) + rho1[k, i]
             _contact_matrix(store, slot, i1[k], w1[k], i1[k], w1[k], S_t, kk, True, S)
-            _lu_solve(S, g)
-            lam1 = g
+            lam1 = g.copy()
+            if not _cholesky_solve(S, lam1):  # S is SPD when the train's M + cγΔt C + cβΔt² K is: else LU
+                _contact_matrix(store, slot, i1[k], w1[k], i1[k], w1[k], S_t, kk, True, S)
+                lam1 = np.linalg.solve(S, g)
             if not np.isfinite(lam1.sum()):
                 status[0], status[1] = k, 1
                 return
@@ -272,29 +316,28 @@ def alpha_steps(state, P, opp, opi, opx, perm, lp, li, lx, up, ui, ux, d_inv, gp
 
 @compiled(f"void(float64[::1], float64[::1], {_BRIDGE}, {_AXLES}, float64[::1], float64[::1], {_TRAIN}, float64, "
           f"{_WHEELS}, int64[:, :, ::1], float64[:, :, ::1], {_FLEX}, {_OUT}, float64, int64[::1])")
-def energy_steps(x, v, hP, opp, opi, opx, perm, lp, li, lx, up, ui, ux, d_inv, gp, gi, gx, c_ref,
+def energy_steps(x, v, hP, pp, pi, ax, bx, on, tp, ti, tx, sp_, si, sx, fe, fr, te, td, tk, sj, sk, perm, lp, li, lx, up, ui, ux, d_inv, gp, gi, gx, c_ref,
                  ax_i, ax_w, ax_q, r_axles, u_t, v_t, load_t, fp, fi, fx, wd, mp, mi, mx, S_t, h, rho1, i1, w1,
                  ih, wh, store, slot, lam, r_lam, X, V, A, LOAD, VU, VV, LAM, VA, dt, status):  # pragma: no cover - compiled
     """Bilateral energy-conserving steps, one per row of X, as the loop of :func:`solver.integrator.run`.
 
     In/out: the bridge's x, v (N,), the train's u_t, v_t (nd,), ``r_axles`` (n_b,) the axles' basis-space
     load at t_n (``lam``, ``r_lam`` are outputs only: λ of the last step and its load). Operators:
-    ``Op`` (N × 2N, CSR) −[M −hK] on [vₙ; xₙ] (negated: the predictor is hP − Op [v; x]); the factor of
-    M̄; Gx, c_ref as :func:`alpha_steps`; train: load_t = h M̄ᵗ⁻¹ Pᵗ, predictor_t = M̄ᵗ⁻¹ [Mᵗ −hKᵗ],
+    the pair (−M, hK) (the predictor is hP − (−M vₙ + hK xₙ); K zero with K x from the members'
+    deformations); the factor of M̄; Gx, c_ref as :func:`alpha_steps`; train: load_t = h M̄ᵗ⁻¹ Pᵗ, predictor_t = M̄ᵗ⁻¹ [Mᵗ −hKᵗ],
     wd, Mt_inv_w = M̄ᵗ⁻¹ Eᵀ, S_t; h = Δt/2. Per step: axle weights and ρ, wheel weights at t_{n+1}
     (i1, w1) and t_{n+½} (ih, wh). Outputs as :func:`alpha_steps`.
     """
     n, nb, nd, nw, na = x.shape[0], c_ref.shape[0], u_t.shape[0], wd.shape[0], ax_q.shape[0]
-    xv, xt = np.empty(2 * n), np.empty(2 * nd)
+    xt = np.empty(2 * nd)
     rhs, y, z, corr = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     r_ax1, zeros = np.zeros(nb), np.zeros(nb)
     vt_star, mw = np.empty(nd), np.empty(nd)
     w_u, w_v, r = np.empty(nw), np.empty(nw), np.empty(nw)
     S = np.empty((nw, nw))
     for k in range(X.shape[0]):
-        xv[:n] = v
-        xv[n:] = x
-        _rhs(opp, opi, opx, hP, xv, rhs)  # M vₙ − h K xₙ + h P
+        _rhs(pp, pi, ax, bx, hP, v, x, rhs)  # M vₙ − h K xₙ + h P
+        _subtract_deformation_force(on, tp, ti, tx, sp_, si, sx, fe, fr, te, td, tk, sj, sk, x, h, rhs)
         if na:
             _scatter(ax_i[k], ax_w[k], ax_q, 1.0, r_ax1)
             for j in range(nb):
@@ -316,8 +359,7 @@ def energy_steps(x, v, hP, opp, opi, opx, perm, lp, li, lx, up, ui, ux, d_inv, g
                 b = -0.5 * (w_u[i] - u_t[wd[i]] + rho1[k, i])
                 r[i] = h * (w_v[i] - vt_star[wd[i]]) - b
             _contact_matrix(store, slot, i1[k], w1[k], ih[k], wh[k], S_t, h * h, False, S)
-            _lu_solve(S, r)
-            lam1 = r
+            lam1 = np.linalg.solve(S, r)
             if not np.isfinite(lam1.sum()):
                 status[0], status[1] = k, 1
                 return

@@ -151,6 +151,37 @@ def test_a_generated_profile_is_reused_only_for_the_same_row():
         np.testing.assert_array_equal(got.r, ref.r)
 
 
+def test_a_structure_is_assembled_once_for_compiles_of_the_same_structure(monkeypatch):
+    """projects.compile keeps the last structures it assembled (a sweep compiles every case of one
+    bridge). Compiling twice, or with only the analysis's speed changed, gives the same assembled
+    structure; a changed member section or damping gives a new one whose stiffness, mass and damping
+    equal a fresh assembly's (the cache switched off by STRUCTURE_CACHE_ROWS = −1), bit for bit."""
+    import projects.compile as pc
+
+    def speed(d):
+        d["analyses"][0]["speed"] = 12.5
+
+    def section(d):
+        d["sections"][0]["Iy"] *= 1.5
+
+    def damping(d):
+        d["damping"] = {"f1": 1.0, "f2": 20.0, "zeta": 0.02}
+
+    first = compile_analysis(project()).analysis.structure
+    assert compile_analysis(project()).analysis.structure is first
+    assert compile_analysis(project(speed)).analysis.structure is first
+    for edit in (section, damping):
+        kept = compile_analysis(project(edit)).analysis.structure
+        assert kept is not first
+        monkeypatch.setattr(pc, "STRUCTURE_CACHE_ROWS", -1)
+        fresh = compile_analysis(project(edit)).analysis.structure
+        monkeypatch.undo()
+        assert fresh is not kept
+        for name in ("K", "M", "C"):
+            assert (getattr(kept, name) != getattr(fresh, name)).nnz == 0, name
+        assert (kept.K != first.K).nnz > 0 if edit is section else (kept.C != first.C).nnz > 0
+
+
 def test_template_parameters_and_hertz_reach_the_vehicle():
     train = compile_analysis(project()).analysis.train
     car = train.cars[0]

@@ -49,11 +49,15 @@ def _analysis(case: str, scheme: str) -> Analysis:
     """``wheels``: a sprung mass (5 t on 2 MN/m, 0.8 t wheel) and 12 m behind it a moving-force axle
     pair 2 × 150 kN, at 60 m/s, Δt = 1 ms, over a C² dip of 5 mm; ``forces``: the axle pair alone
     (no wheels); ``coaches``: two ICE 3 coaches (8 wheels) at 250 km/h. Over the 60 m beam of
-    :func:`_beam`, outputs at the quarter and mid span and members 30 and 60."""
-    asm, joints, members = _beam()
-    kw = dict(scheme=scheme, output_joints=(joints[30], joints[60]), output_members=(30, 60))
+    :func:`_beam` (120 members; ``fine``: the wheels over 480 members, a fine mesh whose K x is formed
+    from the members' deformations), outputs at the quarter and mid span and members 30 and 60."""
+    fine = case == "fine"
+    asm, joints, members = _beam(480 if fine else 120)
+    assert asm.fine_mesh == fine
+    out = (joints[120], joints[240]) if fine else (joints[30], joints[60])
+    kw = dict(scheme=scheme, output_joints=out, output_members=(30, 60))
     axles = moving_forces([150e3, 150e3], [0.0, 2.5])
-    if case == "wheels":
+    if case in ("wheels", "fine"):
         s = np.linspace(10.0, 14.0, 81)
         dip = -0.0025 * (1.0 - np.cos(2.0 * np.pi * (s - 10.0) / 4.0))
         return Analysis(asm, Train([sprung_mass(m_s=5000.0, k=2e6, c=2e4, m_w=800.0), axles], [0.0, 12.0]),
@@ -66,12 +70,12 @@ def _analysis(case: str, scheme: str) -> Analysis:
 
 
 @pytest.mark.parametrize("scheme", ["energy-conserving", "generalized-alpha"])
-@pytest.mark.parametrize("case", ["wheels", "forces", "coaches"])
+@pytest.mark.parametrize("case", ["wheels", "forces", "coaches", "fine"])
 def test_compiled_steps_equal_python_steps(monkeypatch, kernel_calls, case, scheme):
     """Every recorded output (λ, joint u, v, a, vehicle u, v, a, reactions, member end forces, the
     envelopes) of the compiled blocks equals the Python loop's to round-off, for wheels with a
-    moving-force axle pair over a dip, moving forces alone (no wheels) and two multibody coaches;
-    the kernel of the scheme ran, in blocks of at most 256 steps."""
+    moving-force axle pair over a dip, moving forces alone (no wheels), two multibody coaches, and
+    the wheels on a fine mesh; the kernel of the scheme ran, in blocks of at most 256 steps."""
     an = _analysis(case, scheme)
     ours = solve(an, compiled_steps=True)
     want = "energy_steps" if scheme == "energy-conserving" else "alpha_steps"
