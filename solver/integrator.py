@@ -50,6 +50,7 @@ from .flexibility import TrackFlexibility, stored_columns
 from .recorder import Recorder
 from .results import Results, StaticStage
 from .static import factorize_stiffness
+from .compiled_steps import kernel_factor, kernel_operands, kernel_train, no_wheels
 from .step_solves import step_solves
 from .scenario import Consist, RunPath, TrainRun, consist, resolve_path
 from .track import TrackBasis, TrackGeometry, TrackSet, resolve_track, track_basis
@@ -512,93 +513,6 @@ def _static_reactions(model: _Coupled, u: np.ndarray, lam: np.ndarray) -> np.nda
     return reactions
 
 
-def _kernel_factor(model: _Coupled, A: Factorised, solves, flex, compiled_steps: bool | None):
-    """The factor's triangles for the compiled step kernels (:mod:`solver.step_kernels`), or None to step
-    in Python: ``compiled_steps`` False, or None and fewer steps than
-    :data:`solver.compiled.COMPILED_STEPS_FROM`; or a model the kernels do not cover — unilateral
-    contact, a modal bridge, one solve a step (``solves`` not
-    :class:`~solver.step_solves.TwoSolves`), a track flexibility stored on demand, a pivoted factor."""
-    from . import compiled
-    from .step_solves import TwoSolves
-
-    if compiled_steps is False or (compiled_steps is None and model.n_steps < compiled.COMPILED_STEPS_FROM):
-        return None
-    system = model.system
-    if model.analysis.contact != "bilateral" or system.Phi is not None:
-        return None
-    if model.train.n_wheels and not (isinstance(solves, TwoSolves) and flex.keeps_all):
-        return None
-    return A.triangular()
-
-
-def _pair_arrays(A, B) -> tuple:
-    """(indptr, indices, A's data, B's data) of two sparse matrices of one shape on the union of their
-    CSR patterns (each zero where the other alone has an entry): the step kernels' pair product."""
-    A, B = sp.csr_matrix(A), sp.csr_matrix(B)
-    A.sort_indices()
-    B.sort_indices()
-    union = (abs(A) + abs(B)).tocsr()
-    union.sort_indices()
-    n = A.shape[1]
-
-    def keys(M):
-        return np.repeat(np.arange(M.shape[0], dtype=np.int64), np.diff(M.indptr)) * n + M.indices
-
-    where = keys(union)
-    data = []
-    for M in (A, B):
-        d = np.zeros(union.nnz)
-        d[np.searchsorted(where, keys(M))] = M.data
-        data.append(d)
-    return union.indptr.astype(np.int32), union.indices.astype(np.int32), *data
-
-
-def _kernel_operands(model: _Coupled, factor, name: str, scale: float, base: np.ndarray, c_ref: np.ndarray,
-                     sign: float = 1.0) -> tuple:
-    """The bridge's operands of a step kernel: ``base`` (N,); the pair (sign·A, sign·scale·K) (A the
-    system's matrix ``name``, :func:`_pair_arrays`) — (sign·A, 0) and the deformation operands of K x
-    on a fine mesh (:meth:`~solver.assembly.AssembledStructure.internal_force_operands`), else those
-    empty; the factor's triangles; Gx as CSR arrays; c_ref (see :func:`solver.step_kernels.alpha_steps`)."""
-    system = model.system
-    A = sign * getattr(system, name)
-    if system.stiffness_force is None:
-        empty = _csr_arrays(sp.csr_matrix((0, 0)))
-        pair, deform = _pair_arrays(A, (sign * scale) * system.K), (False, *empty, *empty, *_NO_MEMBERS)
-    else:
-        T, Tt, members = model.analysis.structure.internal_force_operands(system.order)
-        pair, deform = _pair_arrays(A, sp.csr_matrix(A.shape)), (True, *_csr_arrays(T), *_csr_arrays(Tt), *members)
-    return (np.ascontiguousarray(base, dtype=float), *pair, *deform, factor.perm, *factor.l, *factor.u,
-            factor.d_inv, *_csr_arrays(model.Gx), np.ascontiguousarray(c_ref, dtype=float))
-
-
-#: The member arrays of a step kernel's K x without deformations (never read).
-_NO_MEMBERS = (np.zeros((0, 2), dtype=np.int32), np.zeros((0, 26)), np.zeros((0, 2), dtype=np.int32), np.zeros((0, 3)),
-               np.zeros(0), np.zeros((0, 2), dtype=np.int32), np.zeros((0, 6)))
-
-
-def _csr_arrays(A) -> tuple:
-    """(indptr, indices, data) of A as CSR, int32 indices (the kernels' operands)."""
-    A = sp.csr_matrix(A)
-    return A.indptr.astype(np.int32), A.indices.astype(np.int32), np.ascontiguousarray(A.data, dtype=float)
-
-
-def _kernel_train(load, predictor, wd, Mt_inv_w, S_t, scale) -> tuple:
-    """A step kernel's train operands: the load term (nd,), the predictor's operator and M⁻¹Eᵀ as CSR
-    (block-diagonal by car: sparse), the wheel DOFs, S_t, the scheme's scale (kk or h)."""
-    return (np.ascontiguousarray(load, dtype=float), *_csr_arrays(predictor), np.array(wd, dtype=np.int64),
-            *_csr_arrays(Mt_inv_w), np.ascontiguousarray(S_t, dtype=float), scale)
-
-
-def _no_wheels(count: int) -> tuple:
-    """A step kernel's wheel kinematics (ρ, basis indices and values at t_{n+1}) for a run without wheels."""
-    return np.zeros((count, 0)), np.zeros((count, 0, 4), dtype=np.int64), np.zeros((count, 0, 4))
-
-
-def _no_store(n_basis: int) -> tuple:
-    """A step kernel's track flexibility store and slots for a run without wheels (never read)."""
-    return np.zeros((1, n_basis)), np.zeros(n_basis, dtype=np.int64)
-
-
 def _compiled_loop(model: _Coupled, rec: Recorder, step_block: Callable, half: bool):
     """Step the run in blocks of compiled steps; yields :class:`Progress` after each step of a block.
 
@@ -606,7 +520,7 @@ def _compiled_loop(model: _Coupled, rec: Recorder, step_block: Callable, half: b
     the wheels' kinematics (with those at t_{n+½} when ``half``) and the axles' basis weights at
     t_{n+1} are evaluated here, then ``step_block(wheels, axles, outputs, status)`` runs the kernel
     (outputs: :meth:`Recorder.block`; ``status`` (2,) int64: steps done, 0 or the divergence code)."""
-    dt, n_steps, nb = model.analysis.dt, model.n_steps, model.basis.n_basis
+    dt, n_steps = model.analysis.dt, model.n_steps
     status = np.zeros(2, dtype=np.int64)
     loads = np.array(model.train.force_loads, dtype=float)  # a writable copy: numba types read-only arrays apart
     n = 0
@@ -615,7 +529,7 @@ def _compiled_loop(model: _Coupled, rec: Recorder, step_block: Callable, half: b
         if model.train.n_wheels:
             wheels = tuple(np.ascontiguousarray(q) for q in model.wheels.steps(n, n + count, dt, model.rho, half))
         else:
-            wheels = _no_wheels(count)
+            wheels = no_wheels(count)
             wheels = wheels + wheels[1:] if half else wheels
         axles = (*model.axles.weights_at(dt * np.arange(n + 1.0, n + count + 1.0)), loads)
         try:
@@ -686,7 +600,7 @@ def run(analysis: Analysis, compiled_steps: bool | None = None) -> Generator[Pro
         load_t = h * (Mt_inv @ train.P)
     hP = h * system.P
 
-    factor = _kernel_factor(model, Mb_bar, solves if nw else None, flex if nw else None, compiled_steps)
+    factor = kernel_factor(model, Mb_bar, solves if nw else None, flex if nw else None, compiled_steps)
     rec = Recorder(model, n_steps, static_u, compiled_steps=factor is not None)
     v, v_t = np.zeros(system.n), np.zeros(nd)
     rec.start(x, v, u_t, v_t)
@@ -695,13 +609,8 @@ def run(analysis: Analysis, compiled_steps: bool | None = None) -> Generator[Pro
     if factor is not None:
         from .step_kernels import energy_steps
 
-        bridge = _kernel_operands(model, factor, "M", -h, hP, c_ref, sign=-1.0)
-        if nw:
-            train_ops = _kernel_train(load_t, predictor_t, wd, Mt_inv_w, S_t, h)
-            store = (flex.store, flex.slot)
-        else:
-            store = _no_store(nb)
-            train_ops = _kernel_train(np.zeros(nd), np.zeros((nd, 2 * nd)), (), np.zeros((nd, 0)), np.zeros((0, 0)), h)
+        bridge = kernel_operands(model, factor, "M", -h, hP, c_ref, sign=-1.0)
+        train_ops, store = kernel_train(nd, nb, h, *((flex, load_t, predictor_t, wd, Mt_inv_w, S_t) if nw else ()))
         lam_k, r_lam_k = np.zeros(nw), np.zeros(nb)
         u_t, v_t, r_axles = (np.array(q, dtype=float) for q in (u_t, v_t, r_axles))
         x = np.array(x, dtype=float)
@@ -873,7 +782,7 @@ def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, stati
         rho0 = model.rho(s_start)
     active = np.ones(nw, dtype=bool)  # wheels in contact (unilateral: the LCP's warm start)
     all_in = True  # every wheel in contact after the last step
-    factor = _kernel_factor(model, M_tilde, solves if nw else None, flex if nw else None, compiled_steps)
+    factor = kernel_factor(model, M_tilde, solves if nw else None, flex if nw else None, compiled_steps)
     rec = Recorder(model, n_steps, static_u, compiled_steps=factor is not None)
     alpha = _AlphaUpdate(am, af, beta, gamma, dt)
     # states [x; v; a; ẍ] (4 × n): displacements, velocities, pseudo-accelerations, accelerations
@@ -892,13 +801,8 @@ def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, stati
     if factor is not None:
         from .step_kernels import alpha_steps
 
-        bridge = _kernel_operands(model, factor, "C", 1.0, system.P, c_ref)
-        if nw:
-            train_ops = _kernel_train(load_t, forces_t, wd, Mt_inv_w, S_t, kk)
-            store = (flex.store, flex.slot)
-        else:
-            store = _no_store(nb)
-            train_ops = _kernel_train(np.zeros(nd), np.zeros((nd, 2 * nd)), (), np.zeros((nd, 0)), np.zeros((0, 0)), kk)
+        bridge = kernel_operands(model, factor, "C", 1.0, system.P, c_ref)
+        train_ops, store = kernel_train(nd, nb, kk, *((flex, load_t, forces_t, wd, Mt_inv_w, S_t) if nw else ()))
         known_op, new_op = alpha.known_op, np.ascontiguousarray(alpha.new_op[:, 0])
         r_axles, r_lam = np.array(r_axles, dtype=float), np.array(r_lam, dtype=float)
 
