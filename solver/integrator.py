@@ -513,6 +513,21 @@ def _static_reactions(model: _Coupled, u: np.ndarray, lam: np.ndarray) -> np.nda
     return reactions
 
 
+def _singular_contact(first: int, last: int, dt: float) -> SolverError:
+    """The error of a contact system found singular in steps first … last (1-based)."""
+    when = (f"at step {first} (t = {first * dt:.4f} s)" if first == last else
+            f"between steps {first} and {last} (t = {first * dt:.4f} … {last * dt:.4f} s)")
+    return SolverError(f"run diverged {when}: the wheels' contact system is singular", entity="analysis", prefix="")
+
+
+def _contact_solve(S: np.ndarray, r: np.ndarray, n: int, dt: float) -> np.ndarray:
+    """λ = S⁻¹ r, step n's contact solve (LAPACK's gesv); a singular S is a SolverError naming the step."""
+    try:
+        return np.linalg.solve(S, r)
+    except np.linalg.LinAlgError:
+        raise _singular_contact(n + 1, n + 1, dt) from None
+
+
 def _compiled_loop(model: _Coupled, rec: Recorder, step_block: Callable, half: bool):
     """Step the run in blocks of compiled steps; yields :class:`Progress` after each step of a block.
 
@@ -535,9 +550,7 @@ def _compiled_loop(model: _Coupled, rec: Recorder, step_block: Callable, half: b
         try:
             step_block(wheels, tuple(np.ascontiguousarray(q) for q in axles), rec.block(n, count), status)
         except np.linalg.LinAlgError:
-            raise SolverError(f"run diverged between steps {n + 1} and {n + count} (t = {(n + 1) * dt:.4f} … "
-                              f"{(n + count) * dt:.4f} s): the wheels' contact system is singular",
-                              entity="analysis", prefix="") from None
+            raise _singular_contact(n + 1, n + count, dt) from None
         if status[1]:
             k = n + int(status[0])
             what = "contact forces" if status[1] == 1 else "bridge velocities"
@@ -645,7 +658,7 @@ def run(analysis: Analysis, compiled_steps: bool | None = None) -> Generator[Pro
             w_v = (w1 * solves.values(z, i1).reshape(i1.shape)).sum(axis=1)
             b = -0.5 * (w_u - u_t[wd] + rho1)
             r = h * (w_v - vt_star[wd]) - b
-            lam = np.linalg.solve(S_t + (h * h) * flex.pairs(i1, w1, ih, wh), r)
+            lam = _contact_solve(S_t + (h * h) * flex.pairs(i1, w1, ih, wh), r, n, dt)
             if not math.isfinite(float(lam.sum())):
                 raise SolverError(f"run diverged at step {n + 1} (t = {t1:.4f} s): contact forces are not finite",
                                   entity="analysis", prefix="")
@@ -840,7 +853,7 @@ def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, stati
             S = S_t + kk * flex.pairs(i1, w1)
             if unilateral:
                 # every wheel in contact and staying so: the bilateral solve itself (bit-identical)
-                lam1 = np.linalg.solve(S, g) if all_in else None
+                lam1 = _contact_solve(S, g, n, dt) if all_in else None
                 if lam1 is None or lam1.min() < 0.0:
                     was_active = active
                     lam1, gap, active = solve_lcp(S, g, active)
@@ -851,7 +864,7 @@ def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, stati
                     landed = NONE_LANDED
                     rec.lam_step[n + 1] = lam1
             else:
-                lam1 = np.linalg.solve(S, g)
+                lam1 = _contact_solve(S, g, n, dt)
             if not math.isfinite(float(lam1.sum())):
                 raise SolverError(f"run diverged at step {n + 1} (t = {t1:.4f} s): contact forces are not finite",
                                   entity="analysis", prefix="")

@@ -149,3 +149,26 @@ def test_runs_the_kernels_do_not_cover_step_in_python(monkeypatch, kernel_calls)
     monkeypatch.setattr(compiled, "COMPILED_STEPS_FROM", 0)
     solve(an)
     assert kernel_calls
+
+
+@pytest.mark.parametrize("scheme", ["energy-conserving", "generalized-alpha"])
+def test_a_singular_contact_system_is_a_solver_error(monkeypatch, scheme):
+    """A contact system that LAPACK finds singular (numpy.linalg.solve made to raise LinAlgError, as it
+    does for an exactly singular S) stops the run with a SolverError on the analysis naming the step,
+    not a traceback: in the Python loop at step 1, in compiled blocks (the kernel made to raise) as
+    the block's steps 1 … 256."""
+    an = _analysis("wheels", scheme)
+
+    def singular(*args, **kwargs):
+        raise np.linalg.LinAlgError("Singular matrix")
+
+    with monkeypatch.context() as m:
+        m.setattr(np.linalg, "solve", singular)
+        with pytest.raises(SolverError) as err:
+            solve(an, compiled_steps=False)
+    assert [f.entity for f in err.value.faults] == ["analysis"]
+    assert "at step 1 (t = 0.0010 s): the wheels' contact system is singular" in str(err.value)
+    monkeypatch.setattr(step_kernels, "alpha_steps" if scheme == "generalized-alpha" else "energy_steps", singular)
+    with pytest.raises(SolverError) as err:
+        solve(an, compiled_steps=True)
+    assert "between steps 1 and 256 (t = 0.0010 … 0.2560 s): the wheels' contact system is singular" in str(err.value)
