@@ -34,9 +34,10 @@ def kernel_factor(model, A, solves, flex, compiled_steps: bool | None):
 def pair_arrays(A, B) -> tuple:
     """(indptr, indices, A's data, B's data) of two sparse matrices of one shape on the union of their
     CSR patterns (each zero where the other alone has an entry): the step kernels' pair product."""
-    A, B = sp.csr_matrix(A), sp.csr_matrix(B)
-    A.sort_indices()
-    B.sort_indices()
+    A, B = sp.csr_matrix(A, copy=True), sp.csr_matrix(B, copy=True)
+    for M in (A, B):  # stored zeros would have no place in the union (|0| + |0| is not stored)
+        M.eliminate_zeros()
+        M.sort_indices()
     union = (abs(A) + abs(B)).tocsr()
     union.sort_indices()
     n = A.shape[1]

@@ -23,8 +23,8 @@ joint pattern, one solve over the factor's triangles), the train predictor (CSR:
 wheels' predicted values from Gx's rows under them, the contact system S λ = r (S gathered from F,
 solved by Cholesky in generalised-α, where S is symmetric positive definite — by LAPACK's gesv
 through numba's ``numpy.linalg.solve`` if a pivot is not positive, and in the energy-conserving
-scheme, whose S is not symmetric), the correction by the contact forces (Gxᵀ r, a second solve), the updates, and the rows
-the recorder buffers. Each returns early at the first step whose contact
+scheme, whose S is not symmetric), the correction by the contact forces (Gxᵀ r, a second solve),
+the updates, and the rows the recorder buffers. Each returns early at the first step whose contact
 forces (``status[1]`` = 1) or bridge velocities (2) are not finite; ``status[0]`` is the number of
 steps completed.
 
@@ -58,21 +58,21 @@ _PAIR = f"{_I}, {_I}, {_F}, {_F}"
 
 
 @compiled(f"void({_PAIR}, {_F}, {_F}, {_F}, {_F})")
-def _rhs(pp, pi, ax, bx, base, a, b, out):  # pragma: no cover - compiled
+def _rhs(pp, pi, pa, pb, base, a, b, out):  # pragma: no cover - compiled
     """out = base − (A a + B b) for A, B (n × n) on one CSR pattern: each row's two sums run side by side
     (one index read for both, and two independent chains of additions)."""
     for r in range(out.shape[0]):
         acc_a, acc_b = 0.0, 0.0
         for p in range(pp[r], pp[r + 1]):
             j = pi[p]
-            acc_a += ax[p] * a[j]
-            acc_b += bx[p] * b[j]
+            acc_a += pa[p] * a[j]
+            acc_b += pb[p] * b[j]
         out[r] = base[r] - (acc_a + acc_b)
 
 
 #: K·x from member deformations (fine meshes): on, T and Tᵀ (CSR), then the arrays of
 #: :func:`solver.deformation_kernels.member_forces` (frame ends, coefficients, truss ends, directions, EA/L,
-#: spring joints and stiffnesses); off: empty arrays, and K is in the stacked operator.
+#: spring joints and stiffnesses); off: empty arrays, and K is in the pair (``_PAIR``).
 _DEFORM = (f"boolean, {_CSR}, {_CSR}, int32[:, ::1], float64[:, ::1], int32[:, ::1], float64[:, ::1], {_F}, "
            "int32[:, ::1], float64[:, ::1]")
 
@@ -227,9 +227,10 @@ _OUT = ", ".join(["float64[:, ::1]"] * 8)  # x, v, a, load, vehicle u, v (t_{n+1
 
 @compiled(f"void(float64[:, ::1], {_BRIDGE}, float64[:, ::1], float64[::1], {_AXLES}, float64[:, ::1], {_TRAIN}, "
           f"float64, {_WHEELS}, {_FLEX}, {_OUT}, float64, int64[::1])")
-def alpha_steps(state, P, pp, pi, ax, bx, on, tp, ti, tx, sp_, si, sx, fe, fr, te, td, tk, sj, sk, perm, lp, li, lx, up, ui, ux, d_inv, gp, gi, gx, c_ref, known_op, new_op,
-                ax_i, ax_w, ax_q, r_axles, state_t, load_t, fp, fi, fx, wd, mp, mi, mx, S_t, kk, rho1, i1, w1,
-                store, slot, lam, r_lam, X, V, A, LOAD, VU, VV, LAM, VA, dt, status):  # pragma: no cover - compiled
+def alpha_steps(state, P, pp, pi, pa, pb, on, tp, ti, tx, sp_, si, sx, fe, fr, te, td, tk, sj, sk, perm, lp, li,
+                lx, up, ui, ux, d_inv, gp, gi, gx, c_ref, known_op, new_op, ax_i, ax_w, ax_q, r_axles, state_t,
+                load_t, fp, fi, fx, wd, mp, mi, mx, S_t, kk, rho1, i1, w1, store, slot, lam, r_lam, X, V, A, LOAD,
+                VU, VV, LAM, VA, dt, status):  # pragma: no cover - compiled
     """Bilateral generalised-α steps, one per row of X, as :func:`solver.integrator._run_generalized_alpha`.
 
     In/out: ``state`` (4 × N) [x; v; a; ẍ] of the bridge, ``state_t`` (4 × nd) of the train, ``lam``
@@ -239,7 +240,8 @@ def alpha_steps(state, P, pp, pi, ax, bx, on, tp, ti, tx, sp_, si, sx, fe, fr, t
     ``known_op`` (3 × 4), ``new_op`` (4,) of :class:`~solver.integrator._AlphaUpdate`; train:
     load_t = M̃ᵗ⁻¹ Pᵗ, forces_t = M̃ᵗ⁻¹ [Cᵗ Kᵗ], wheel DOFs wd, Mt_inv_w = M̃ᵗ⁻¹ Eᵀ, S_t; kk = cβΔt².
     Per step k (rows): axle (ax_i, ax_w) and wheel (i1, w1) basis weights and ρ (rho1) at t_{n+1}.
-    Out per step: bridge x, v at t_{n+1}, a = (vₙ₊₁ − vₙ)/Δt, the track load (n_b, N, down), the train's
+    Out per step: bridge x, v at t_{n+1}, a = (vₙ₊₁ − vₙ)/Δt, the track load (n_b, N, down), the
+    train's
     u, v at t_{n+1}, λ and its accelerations at t_{n+½}.
     """
     n, nb, nd, nw, na = state.shape[1], c_ref.shape[0], state_t.shape[1], wd.shape[0], ax_q.shape[0]
@@ -251,7 +253,7 @@ def alpha_steps(state, P, pp, pi, ax, bx, on, tp, ti, tx, sp_, si, sx, fe, fr, t
     u_w, acc_w, g, S = np.empty(nw), np.empty(nw), np.empty(nw), np.empty((nw, nw))
     for k in range(X.shape[0]):
         _known(known_op, state, known)
-        _rhs(pp, pi, ax, bx, P, known[1], known[0], rhs)  # Pₙ₊₁ − C ṽ − K x̃
+        _rhs(pp, pi, pa, pb, P, known[1], known[0], rhs)  # Pₙ₊₁ − C ṽ − K x̃
         _subtract_deformation_force(on, tp, ti, tx, sp_, si, sx, fe, fr, te, td, tk, sj, sk, known[0], 1.0, rhs)
         if na:
             _scatter(ax_i[k], ax_w[k], ax_q, 1.0, r_ax1)
@@ -316,17 +318,18 @@ def alpha_steps(state, P, pp, pi, ax, bx, on, tp, ti, tx, sp_, si, sx, fe, fr, t
 
 @compiled(f"void(float64[::1], float64[::1], {_BRIDGE}, {_AXLES}, float64[::1], float64[::1], {_TRAIN}, float64, "
           f"{_WHEELS}, int64[:, :, ::1], float64[:, :, ::1], {_FLEX}, {_OUT}, float64, int64[::1])")
-def energy_steps(x, v, hP, pp, pi, ax, bx, on, tp, ti, tx, sp_, si, sx, fe, fr, te, td, tk, sj, sk, perm, lp, li, lx, up, ui, ux, d_inv, gp, gi, gx, c_ref,
-                 ax_i, ax_w, ax_q, r_axles, u_t, v_t, load_t, fp, fi, fx, wd, mp, mi, mx, S_t, h, rho1, i1, w1,
-                 ih, wh, store, slot, lam, r_lam, X, V, A, LOAD, VU, VV, LAM, VA, dt, status):  # pragma: no cover - compiled
+def energy_steps(x, v, hP, pp, pi, pa, pb, on, tp, ti, tx, sp_, si, sx, fe, fr, te, td, tk, sj, sk, perm, lp, li,
+                 lx, up, ui, ux, d_inv, gp, gi, gx, c_ref, ax_i, ax_w, ax_q, r_axles, u_t, v_t, load_t, fp, fi, fx,
+                 wd, mp, mi, mx, S_t, h, rho1, i1, w1, ih, wh, store, slot, lam, r_lam, X, V, A, LOAD, VU, VV, LAM,
+                 VA, dt, status):  # pragma: no cover - compiled
     """Bilateral energy-conserving steps, one per row of X, as the loop of :func:`solver.integrator.run`.
 
     In/out: the bridge's x, v (N,), the train's u_t, v_t (nd,), ``r_axles`` (n_b,) the axles' basis-space
     load at t_n (``lam``, ``r_lam`` are outputs only: λ of the last step and its load). Operators:
     the pair (−M, hK) (the predictor is hP − (−M vₙ + hK xₙ); K zero with K x from the members'
-    deformations); the factor of M̄; Gx, c_ref as :func:`alpha_steps`; train: load_t = h M̄ᵗ⁻¹ Pᵗ, predictor_t = M̄ᵗ⁻¹ [Mᵗ −hKᵗ],
-    wd, Mt_inv_w = M̄ᵗ⁻¹ Eᵀ, S_t; h = Δt/2. Per step: axle weights and ρ, wheel weights at t_{n+1}
-    (i1, w1) and t_{n+½} (ih, wh). Outputs as :func:`alpha_steps`.
+    deformations); the factor of M̄; Gx, c_ref as :func:`alpha_steps`; train: load_t = h M̄ᵗ⁻¹ Pᵗ,
+    predictor_t = M̄ᵗ⁻¹ [Mᵗ −hKᵗ], wd, Mt_inv_w = M̄ᵗ⁻¹ Eᵀ, S_t; h = Δt/2. Per step: axle weights and ρ,
+    wheel weights at t_{n+1} (i1, w1) and t_{n+½} (ih, wh). Outputs as :func:`alpha_steps`.
     """
     n, nb, nd, nw, na = x.shape[0], c_ref.shape[0], u_t.shape[0], wd.shape[0], ax_q.shape[0]
     xt = np.empty(2 * nd)
@@ -336,7 +339,7 @@ def energy_steps(x, v, hP, pp, pi, ax, bx, on, tp, ti, tx, sp_, si, sx, fe, fr, 
     w_u, w_v, r = np.empty(nw), np.empty(nw), np.empty(nw)
     S = np.empty((nw, nw))
     for k in range(X.shape[0]):
-        _rhs(pp, pi, ax, bx, hP, v, x, rhs)  # M vₙ − h K xₙ + h P
+        _rhs(pp, pi, pa, pb, hP, v, x, rhs)  # M vₙ − h K xₙ + h P
         _subtract_deformation_force(on, tp, ti, tx, sp_, si, sx, fe, fr, te, td, tk, sj, sk, x, h, rhs)
         if na:
             _scatter(ax_i[k], ax_w[k], ax_q, 1.0, r_ax1)
@@ -355,7 +358,7 @@ def energy_steps(x, v, hP, pp, pi, ax, bx, on, tp, ti, tx, sp_, si, sx, fe, fr, 
                 vt_star[q] += load_t[q]
             _wheel_values(gp, gi, gx, x, c_ref, i1[k], w1[k], w_u)
             _wheel_values(gp, gi, gx, z, zeros, i1[k], w1[k], w_v)
-            for i in range(nw):  # S λ = h (Lᵗ v̄ᵗ* + Lᵇ v̄ᵇ*) − b, b = −½ (Lᵗ uᵗ + Lᵇ (uᵇ − u_ref) + ρ)
+            for i in range(nw):  # S λ = h (Lᵗ v̄ᵗ* + Lᵇ v̄ᵇ*) − b, b = −½ (Lᵗ uᵗ + Lᵇ (uᵇ − u_ref) + ρ):
                 b = -0.5 * (w_u[i] - u_t[wd[i]] + rho1[k, i])
                 r[i] = h * (w_v[i] - vt_star[wd[i]]) - b
             _contact_matrix(store, slot, i1[k], w1[k], ih[k], wh[k], S_t, h * h, False, S)

@@ -70,8 +70,9 @@ def run_case(project_json_text: str, analysis_id: str, train_id: str, speed: flo
     run's length; a sweep asks for them when its cases repay loading the kernels,
     :func:`projects.sweep.executors.compiled_steps`). ``validated``: the project text has passed
     :func:`projects.validation.check` (the sweep checks it once; the case's speed, train and variant
-    come from its checked rows), so the case's compile does not check it again. ``progress``: called with each :class:`solver.Progress` of the
-    run (step 0 after the set-up, then every step; in this process only). Raises
+    come from its checked rows), so the case's compile does not check it again. ``progress``: called
+    with each :class:`solver.Progress` of the run (step 0 after the set-up, then every step; in this
+    process only). Raises
     :class:`ProjectError` (picklable) when the case cannot be compiled or run."""
     start = time.perf_counter()
     setup = setup or CaseSetup()

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 
 import solver.compiled as compiled
 import solver.step_kernels as step_kernels
@@ -172,3 +173,24 @@ def test_a_singular_contact_system_is_a_solver_error(monkeypatch, scheme):
     with pytest.raises(SolverError) as err:
         solve(an, compiled_steps=True)
     assert "between steps 1 and 256 (t = 0.0010 … 0.2560 s): the wheels' contact system is singular" in str(err.value)
+
+
+def test_pair_arrays_hold_both_matrices_exactly():
+    """solver.compiled_steps.pair_arrays puts two sparse matrices on the union of their patterns: rebuilt
+    from the shared indices, each equals its input exactly (random 30 × 30 matrices, CSR and CSC, with
+    every third stored value of the first set to a stored zero), and the kernel's product
+    base − (A a + B b) equals scipy's to 1e-14 relative."""
+    from solver.compiled_steps import pair_arrays
+
+    rng = np.random.default_rng(7)
+    for trial in range(10):
+        A = sp.random(30, 30, 0.1, random_state=trial, format="csr")
+        B = sp.random(30, 30, 0.15, random_state=100 + trial, format="csc")
+        A.data[::3] = 0.0
+        p, i, a, b = pair_arrays(A, B)
+        for data, M in ((a, A), (b, B)):
+            assert abs(sp.csr_matrix((data, i, p), shape=M.shape) - M).max() == 0.0
+        base, u, w, out = rng.standard_normal(30), rng.standard_normal(30), rng.standard_normal(30), np.empty(30)
+        step_kernels._rhs(p, i, a, b, base, u, w, out)
+        want = base - (A @ u + B @ w)
+        assert np.abs(out - want).max() <= 1e-14 * np.abs(want).max()
