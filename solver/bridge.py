@@ -211,17 +211,12 @@ class BridgeSystem:
         once, and one sparse product over both is faster than two (44 → 32 µs on the paper example)."""
         if self.stiffness_force is not None:
             return getattr(self, name) @ a + scale * self.internal_force(x)
-        return self.pair_operator(name, scale) @ np.concatenate([a, x])
-
-    def pair_operator(self, name: str, scale: float):
-        """The stacked [A, scale·K] (N × 2N; CSR for a full model, dense modal) of :meth:`pair_product`,
-        built on first use and kept per (name, scale)."""
         op = self._pairs.get((name, scale))
         if op is None:
             A, K = getattr(self, name), scale * self.K
             op = sp.hstack([A, K]).tocsr() if sp.issparse(A) else np.hstack([A, K])
             self._pairs[(name, scale)] = op
-        return op
+        return op @ np.concatenate([a, x])
 
     def momentum_predictor(self, v: np.ndarray, x: np.ndarray, h: float) -> np.ndarray:
         """M v − h K x, the bridge predictor's right-hand side without loads (h = Δt/2)."""

@@ -24,7 +24,7 @@ COMPILED_FROM = 30_000
 #: when their model allows it (bilateral contact, a full bridge model storing its whole track
 #: flexibility); callers that run many cases (a sweep) may ask for it on shorter runs. A step of a
 #: small model costs ≈ 0.2 ms in Python and ≈ 0.02–0.05 ms compiled (the paper example), against the
-#: ≈ 0.8 s of importing numba and loading the kernels once per process: repaid from a few thousand
+#: ≈ 1 s of importing numba and loading the kernels once per process: repaid from a few thousand
 #: steps. Read at call time (tests move it).
 COMPILED_STEPS_FROM = 5_000
 

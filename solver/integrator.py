@@ -624,18 +624,17 @@ def run(analysis: Analysis, compiled_steps: bool | None = None) -> Generator[Pro
 
         bridge = kernel_operands(model, factor, "M", -h, hP, c_ref, sign=-1.0)
         train_ops, store = kernel_train(nd, nb, h, *((flex, load_t, predictor_t, wd, Mt_inv_w, S_t) if nw else ()))
-        lam_k, r_lam_k = np.zeros(nw), np.zeros(nb)
         u_t, v_t, r_axles = (np.array(q, dtype=float) for q in (u_t, v_t, r_axles))
         x = np.array(x, dtype=float)
 
         def block(wheels, axles, out, status):
-            energy_steps(x, v, *bridge, *axles, r_axles, u_t, v_t, *train_ops, *wheels, *store, lam_k, r_lam_k, *out,
+            energy_steps(x, v, *bridge, *axles, r_axles, u_t, v_t, *train_ops, *wheels, *store, *out,
                          dt, status)
 
         yield from _compiled_loop(model, rec, block, half=True)
         return rec.results(static, model.warnings, system.freq_hz)
     for n in range(n_steps):
-        t1, th = (n + 1) * dt, (n + 0.5) * dt
+        t1 = (n + 1) * dt
         # predictor — bridge (moving-force axle loads averaged over the step)
         a_b = system.momentum_predictor(v, x, h) + hP
         if has_axles:
@@ -669,7 +668,7 @@ def run(analysis: Analysis, compiled_steps: bool | None = None) -> Generator[Pro
             vt_bar = vt_star + h * (Mt_inv_w @ lam)
             u_t = u_t + dt * vt_bar
             v_t_new = 2.0 * vt_bar - v_t
-            rec.contact(n, th, lam, (v_t_new - v_t) / dt)
+            rec.contact(n, lam, (v_t_new - v_t) / dt)
             v_t = v_t_new
             track_load = track_load + r_lam
         else:
@@ -826,7 +825,7 @@ def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, stati
         yield from _compiled_loop(model, rec, block, half=False)
         return rec.results(static, model.warnings, system.freq_hz)
     for n in range(n_steps):
-        t1, th = (n + 1) * dt, (n + 0.5) * dt
+        t1 = (n + 1) * dt
         # predictor — bridge: ẍ* = M̃⁻¹ (Pₙ₊₁ − C ṽ − K x̃), moving-force loads at t_{n+1}
         x_k, v_k, _ = known = alpha.known(state)
         rhs_b = system.P - system.pair_product("C", v_k, x_k, 1.0)
@@ -873,7 +872,7 @@ def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, stati
             solves.subtract(z, i1, lam1[:, None] * w1)  # ẍ = ẍ* − M̃⁻¹ Lᵀλ
             acc1 = solves.backward(z)
             new_t = alpha.advance(known_t, acc_t1 + Mt_inv_w @ lam1)
-            rec.contact(n, th, 0.5 * (lam + lam1), (new_t[1] - state_t[1]) / dt)
+            rec.contact(n, 0.5 * (lam + lam1), (new_t[1] - state_t[1]) / dt)
             track_load = track_load + 0.5 * (r_lam + r_lam1)
             state_t, lam, r_lam = new_t, lam1, r_lam1
         else:

@@ -175,13 +175,7 @@ class Recorder:
     def block_done(self, n0: int, count: int) -> None:
         """The rows of :meth:`block` are written: record contact tension (bilateral contact, as
         :meth:`contact`) and flush the buffers if full."""
-        lam = self.lam[n0:n0 + count]
-        negative = lam < 0.0
-        for i in np.flatnonzero(negative.any(axis=0)):
-            rows = np.flatnonzero(negative[:, i])
-            t_half = (n0 + rows[0] + 0.5) * self.analysis.dt
-            first = self.tension.setdefault(int(i), [t_half, float(lam[rows[0], i]), 0])  # time, λ, count
-            first[2] += rows.size
+        self._tension(n0, self.lam[n0:n0 + count])
         if n0 + count - self._first == len(self._x):
             self._flush(len(self._x))
 
@@ -220,16 +214,23 @@ class Recorder:
         """Unilateral contact at t_{n+1}: contact forces, gaps (m) and the wheels in contact."""
         self.lam_step[n + 1], self.gap[n + 1], self.in_flight[n + 1] = lam1, gap1, ~active
 
-    def contact(self, n: int, t_half: float, lam, a_t) -> None:
+    def contact(self, n: int, lam, a_t) -> None:
         """Contact forces λ and train accelerations at t_{n+½}; records contact tension (bilateral
         contact only: unilateral contact has no tension, a wheel lifts off instead)."""
         self.lam[n] = lam
         self.vehicle_a[n] = a_t
-        if self.unilateral:
-            return
-        for i in np.flatnonzero(lam < 0.0):
-            first = self.tension.setdefault(int(i), [t_half, float(lam[i]), 0])  # time, λ, count
-            first[2] += 1
+        if not self.unilateral:
+            self._tension(n, self.lam[n:n + 1])
+
+    def _tension(self, n0: int, lam: np.ndarray) -> None:
+        """Record contact tension in the rows ``lam`` (k × nw) of steps n0 … n0 + k − 1: per wheel, the
+        time t_{n+½} and λ of its first tension step, and the count of such steps."""
+        negative = lam < 0.0
+        for i in np.flatnonzero(negative.any(axis=0)):
+            rows = np.flatnonzero(negative[:, i])
+            t_half = (n0 + rows[0] + 0.5) * self.analysis.dt
+            first = self.tension.setdefault(int(i), [t_half, float(lam[rows[0], i]), 0])  # time, λ, count
+            first[2] += rows.size
 
     def results(self, static: StaticStage, warnings, modes_hz) -> Results:
         if self._first < self.n_steps:

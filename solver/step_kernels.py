@@ -221,12 +221,12 @@ _BRIDGE = f"{_F}, {_PAIR}, {_DEFORM}, {_FACTOR}, {_CSR}, {_F}"  # P (or hP), the
 _AXLES = "int64[:, :, ::1], float64[:, :, ::1], float64[::1], float64[::1]"  # indices, values at t_{n+1}, loads, r
 _TRAIN = f"{_F}, {_CSR}, int64[::1], {_CSR}, float64[:, ::1]"  # load, predictor or forces, wd, M⁻¹Eᵀ, S_t
 _WHEELS = "float64[:, ::1], int64[:, :, ::1], float64[:, :, ::1]"  # ρ, indices, values at t_{n+1}
-_FLEX = "float64[:, ::1], int64[::1], float64[::1], float64[::1]"  # store, slot, λ, r_λ
+_STORE = "float64[:, ::1], int64[::1]"  # the track flexibility's store and slots
 _OUT = ", ".join(["float64[:, ::1]"] * 8)  # x, v, a, load, vehicle u, v (t_{n+1}), λ, vehicle a (t_{n+½})
 
 
 @compiled(f"void(float64[:, ::1], {_BRIDGE}, float64[:, ::1], float64[::1], {_AXLES}, float64[:, ::1], {_TRAIN}, "
-          f"float64, {_WHEELS}, {_FLEX}, {_OUT}, float64, int64[::1])")
+          f"float64, {_WHEELS}, {_STORE}, float64[::1], float64[::1], {_OUT}, float64, int64[::1])")
 def alpha_steps(state, P, pp, pi, pa, pb, on, tp, ti, tx, sp_, si, sx, fe, fr, te, td, tk, sj, sk, perm, lp, li,
                 lx, up, ui, ux, d_inv, gp, gi, gx, c_ref, known_op, new_op, ax_i, ax_w, ax_q, r_axles, state_t,
                 load_t, fp, fi, fx, wd, mp, mi, mx, S_t, kk, rho1, i1, w1, store, slot, lam, r_lam, X, V, A, LOAD,
@@ -250,7 +250,7 @@ def alpha_steps(state, P, pp, pi, pa, pb, on, tp, ti, tx, sp_, si, sx, fe, fr, t
     rhs, y, z, corr, vb_old = np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n)
     r_ax1, r_lam1, zeros = np.zeros(nb), np.zeros(nb), np.zeros(nb)
     acc_t, acc_t1, mw, vt_old = np.empty(nd), np.empty(nd), np.empty(nd), np.empty(nd)
-    u_w, acc_w, g, S = np.empty(nw), np.empty(nw), np.empty(nw), np.empty((nw, nw))
+    u_w, acc_w, g, lam1, S = np.empty(nw), np.empty(nw), np.empty(nw), np.empty(nw), np.empty((nw, nw))
     for k in range(X.shape[0]):
         _known(known_op, state, known)
         _rhs(pp, pi, pa, pb, P, known[1], known[0], rhs)  # Pₙ₊₁ − C ṽ − K x̃
@@ -276,10 +276,10 @@ def alpha_steps(state, P, pp, pi, pa, pb, on, tp, ti, tx, sp_, si, sx, fe, fr, t
             for i in range(nw):  # predicted residual Lᵗ u* + Lᵇ (x* − x_ref) + ρ at t_{n+1}
                 g[i] = u_w[i] + kk * acc_w[i] - (known_t[0, wd[i]] + kk * acc_t[wd[i]]) + rho1[k, i]
             _contact_matrix(store, slot, i1[k], w1[k], i1[k], w1[k], S_t, kk, True, S)
-            lam1 = g.copy()
+            lam1[:] = g
             if not _cholesky_solve(S, lam1):  # S is SPD when the train's M + cγΔt C + cβΔt² K is: else LU
                 _contact_matrix(store, slot, i1[k], w1[k], i1[k], w1[k], S_t, kk, True, S)
-                lam1 = np.linalg.solve(S, g)
+                lam1[:] = np.linalg.solve(S, g)
             if not np.isfinite(lam1.sum()):
                 status[0], status[1] = k, 1
                 return
@@ -317,15 +317,15 @@ def alpha_steps(state, P, pp, pi, pa, pb, on, tp, ti, tx, sp_, si, sx, fe, fr, t
 
 
 @compiled(f"void(float64[::1], float64[::1], {_BRIDGE}, {_AXLES}, float64[::1], float64[::1], {_TRAIN}, float64, "
-          f"{_WHEELS}, int64[:, :, ::1], float64[:, :, ::1], {_FLEX}, {_OUT}, float64, int64[::1])")
+          f"{_WHEELS}, int64[:, :, ::1], float64[:, :, ::1], {_STORE}, {_OUT}, float64, int64[::1])")
 def energy_steps(x, v, hP, pp, pi, pa, pb, on, tp, ti, tx, sp_, si, sx, fe, fr, te, td, tk, sj, sk, perm, lp, li,
                  lx, up, ui, ux, d_inv, gp, gi, gx, c_ref, ax_i, ax_w, ax_q, r_axles, u_t, v_t, load_t, fp, fi, fx,
-                 wd, mp, mi, mx, S_t, h, rho1, i1, w1, ih, wh, store, slot, lam, r_lam, X, V, A, LOAD, VU, VV, LAM,
+                 wd, mp, mi, mx, S_t, h, rho1, i1, w1, ih, wh, store, slot, X, V, A, LOAD, VU, VV, LAM,
                  VA, dt, status):  # pragma: no cover - compiled
     """Bilateral energy-conserving steps, one per row of X, as the loop of :func:`solver.integrator.run`.
 
     In/out: the bridge's x, v (N,), the train's u_t, v_t (nd,), ``r_axles`` (n_b,) the axles' basis-space
-    load at t_n (``lam``, ``r_lam`` are outputs only: λ of the last step and its load). Operators:
+    load at t_n. Operators:
     the pair (−M, hK) (the predictor is hP − (−M vₙ + hK xₙ); K zero with K x from the members'
     deformations); the factor of M̄; Gx, c_ref as :func:`alpha_steps`; train: load_t = h M̄ᵗ⁻¹ Pᵗ,
     predictor_t = M̄ᵗ⁻¹ [Mᵗ −hKᵗ], wd, Mt_inv_w = M̄ᵗ⁻¹ Eᵀ, S_t; h = Δt/2. Per step: axle weights and ρ,
@@ -334,7 +334,7 @@ def energy_steps(x, v, hP, pp, pi, pa, pb, on, tp, ti, tx, sp_, si, sx, fe, fr, 
     n, nb, nd, nw, na = x.shape[0], c_ref.shape[0], u_t.shape[0], wd.shape[0], ax_q.shape[0]
     xt = np.empty(2 * nd)
     rhs, y, z, corr = np.empty(n), np.empty(n), np.empty(n), np.empty(n)
-    r_ax1, zeros = np.zeros(nb), np.zeros(nb)
+    r_ax1, r_lam, zeros = np.zeros(nb), np.zeros(nb), np.zeros(nb)
     vt_star, mw = np.empty(nd), np.empty(nd)
     w_u, w_v, r = np.empty(nw), np.empty(nw), np.empty(nw)
     S = np.empty((nw, nw))
@@ -382,7 +382,6 @@ def energy_steps(x, v, hP, pp, pi, pa, pb, on, tp, ti, tx, sp_, si, sx, fe, fr, 
                 v_t[q] = vt_new
             for i in range(nw):
                 LAM[k, i] = lam1[i]
-                lam[i] = lam1[i]
             for j in range(nb):
                 LOAD[k, j] += r_lam[j]
         for q in range(n):
