@@ -513,11 +513,15 @@ def _static_reactions(model: _Coupled, u: np.ndarray, lam: np.ndarray) -> np.nda
     return reactions
 
 
-def _singular_contact(first: int, last: int, dt: float) -> SolverError:
-    """The error of a contact system found singular in steps first … last (1-based)."""
-    when = (f"at step {first} (t = {first * dt:.4f} s)" if first == last else
+def _diverged(first: int, dt: float, what: str, last: int | None = None) -> SolverError:
+    """The error of a run that diverged at step ``first`` (1-based; or somewhere up to step ``last``):
+    ``what`` happened (e.g. "contact forces are not finite")."""
+    when = (f"at step {first} (t = {first * dt:.4f} s)" if last is None or last == first else
             f"between steps {first} and {last} (t = {first * dt:.4f} … {last * dt:.4f} s)")
-    return SolverError(f"run diverged {when}: the wheels' contact system is singular", entity="analysis", prefix="")
+    return SolverError(f"run diverged {when}: {what}", entity="analysis", prefix="")
+
+
+_SINGULAR = "the wheels' contact system is singular"
 
 
 def _contact_solve(S: np.ndarray, r: np.ndarray, n: int, dt: float) -> np.ndarray:
@@ -525,7 +529,7 @@ def _contact_solve(S: np.ndarray, r: np.ndarray, n: int, dt: float) -> np.ndarra
     try:
         return np.linalg.solve(S, r)
     except np.linalg.LinAlgError:
-        raise _singular_contact(n + 1, n + 1, dt) from None
+        raise _diverged(n + 1, dt, _SINGULAR) from None
 
 
 def _compiled_loop(model: _Coupled, rec: Recorder, step_block: Callable, half: bool):
@@ -550,12 +554,10 @@ def _compiled_loop(model: _Coupled, rec: Recorder, step_block: Callable, half: b
         try:
             step_block(wheels, tuple(np.ascontiguousarray(q) for q in axles), rec.block(n, count), status)
         except np.linalg.LinAlgError:
-            raise _singular_contact(n + 1, n + count, dt) from None
+            raise _diverged(n + 1, dt, _SINGULAR, n + count) from None
         if status[1]:
-            k = n + int(status[0])
             what = "contact forces" if status[1] == 1 else "bridge velocities"
-            raise SolverError(f"run diverged at step {k + 1} (t = {(k + 1) * dt:.4f} s): {what} are not finite",
-                              entity="analysis", prefix="")
+            raise _diverged(n + int(status[0]) + 1, dt, f"{what} are not finite")
         rec.block_done(n, count)
         for k in range(n + 1, n + count + 1):
             yield Progress(k, n_steps, k * dt)
@@ -659,8 +661,7 @@ def run(analysis: Analysis, compiled_steps: bool | None = None) -> Generator[Pro
             r = h * (w_v - vt_star[wd]) - b
             lam = _contact_solve(S_t + (h * h) * flex.pairs(i1, w1, ih, wh), r, n, dt)
             if not math.isfinite(float(lam.sum())):
-                raise SolverError(f"run diverged at step {n + 1} (t = {t1:.4f} s): contact forces are not finite",
-                                  entity="analysis", prefix="")
+                raise _diverged(n + 1, dt, "contact forces are not finite")
             # corrector
             r_lam = _scatter(ih, wh, lam, nb)
             solves.subtract(z, ih, (h * lam)[:, None] * wh)  # v̄ᵇ = v̄ᵇ* − (Δt/2) M̄⁻¹ Lᵀλ
@@ -676,8 +677,7 @@ def run(analysis: Analysis, compiled_steps: bool | None = None) -> Generator[Pro
         x_new = x + dt * vb_bar
         v_new = 2.0 * vb_bar - v
         if not math.isfinite(float(v_new.sum())):
-            raise SolverError(f"run diverged at step {n + 1} (t = {t1:.4f} s): bridge velocities are not finite",
-                              entity="analysis", prefix="")
+            raise _diverged(n + 1, dt, "bridge velocities are not finite")
         rec.step(n, x_new, v_new, (v_new - v) / dt, u_t, v_t, track_load)
         x, v = x_new, v_new
         yield Progress(n + 1, n_steps, t1)
@@ -865,8 +865,7 @@ def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, stati
             else:
                 lam1 = _contact_solve(S, g, n, dt)
             if not math.isfinite(float(lam1.sum())):
-                raise SolverError(f"run diverged at step {n + 1} (t = {t1:.4f} s): contact forces are not finite",
-                                  entity="analysis", prefix="")
+                raise _diverged(n + 1, dt, "contact forces are not finite")
             # corrector
             r_lam1 = _scatter(i1, w1, lam1, nb)
             solves.subtract(z, i1, lam1[:, None] * w1)  # ẍ = ẍ* − M̃⁻¹ Lᵀλ
@@ -888,8 +887,7 @@ def _run_generalized_alpha(model: _Coupled, x_ref, x, u_t, lam0, static_u, stati
                                                       wd, Gx, GxT, Mt_inv_w, M_tilde, nb)
             rho0 = rho1
         if not math.isfinite(float(new[1].sum())):
-            raise SolverError(f"run diverged at step {n + 1} (t = {t1:.4f} s): bridge velocities are not finite",
-                              entity="analysis", prefix="")
+            raise _diverged(n + 1, dt, "bridge velocities are not finite")
         rec.step(n, new[0], new[1], (new[1] - state[1]) / dt, state_t[0], state_t[1], track_load)
         state = new
         yield Progress(n + 1, n_steps, t1)
